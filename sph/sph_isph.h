@@ -102,6 +102,19 @@
 
 enum { SPH_ISPH_SHIFT_XU = 0, SPH_ISPH_SHIFT_LIND = 1, SPH_ISPH_SHIFT_NONE = -1 };
 
+/* Phases of one step, for s.phase_time when desc.clock is set. */
+enum {
+    SPH_ISPH_PH_MIRRORS = 0, /* escape check, mirror generation, PPE mirror rules */
+    SPH_ISPH_PH_CELLS,       /* neighbour lists of fluid + mirrors */
+    SPH_ISPH_PH_PREDICTOR,   /* mirror velocities, viscous term, u* */
+    SPH_ISPH_PH_PPE_SETUP,   /* div u*, PPE coefficients */
+    SPH_ISPH_PH_PPE_SOLVE,   /* the CG iterations */
+    SPH_ISPH_PH_CORRECTOR,   /* grad psi, u and x update */
+    SPH_ISPH_PH_SHIFT,       /* grad u, shift vectors, field correction */
+    SPH_ISPH_PH_OPEN,        /* open boundaries: removal and insertion */
+    SPH_ISPH_NPHASE
+};
+
 typedef struct sph_isph_desc {
     int dim;              /* 2 or 3 (0: 3) */
     double dx;            /* [m] particle spacing; > 0 */
@@ -127,6 +140,9 @@ typedef struct sph_isph_desc {
     double rho;           /* [kg/m^3] density, for p = rho psi (0: 1000) */
     const sph_mesh *mesh;     /* 3D walls, or NULL */
     const sph_mesh2d *mesh2d; /* 2D walls, or NULL */
+    double (*clock)(void);    /* [s] a wall clock (e.g. omp_get_wtime): when
+                                 set, each phase's time is added to
+                                 s.phase_time[SPH_ISPH_PH_*]; NULL: no timing */
 } sph_isph_desc;
 
 typedef struct sph_isph {
@@ -154,6 +170,7 @@ typedef struct sph_isph {
     double ppe_res;       /* final relative residual */
     double umax;          /* [m/s] */
     double div_rms;       /* [1/s] rms div u* / dt * dt before projection */
+    double phase_time[SPH_ISPH_NPHASE]; /* [s] summed over steps (desc.clock) */
     char msg[200];        /* reason of the last error */
 } sph_isph;
 
@@ -257,6 +274,16 @@ static inline int sph_isph_init(sph_isph *s, const sph_isph_desc *d, int n)
     return SPH_OK;
 }
 
+/* Adds the time since *t0 to phase ph and restarts *t0 (desc.clock only). */
+static inline void sph__isph_tick(sph_isph *s, int ph, double *t0)
+{
+    double t;
+    if (!s->d.clock) return;
+    t = s->d.clock();
+    s->phase_time[ph] += t - *t0;
+    *t0 = t;
+}
+
 /* Largest dt the limits allow for the current velocities [s]. */
 static inline double sph_isph_dt_limit(const sph_isph *s, double umax)
 {
@@ -287,6 +314,7 @@ static inline int sph__isph_neighbours(sph_isph *s)
 {
     int st, i;
     double v = s->d.dim == 2 ? s->d.dx * s->d.dx : s->d.dx * s->d.dx * s->d.dx;
+    double t0 = s->d.clock ? s->d.clock() : 0;
     sph_cells_wrap(&s->cells, s->n, s->x);
     s->nm = 0;
     if (s->walls) {
@@ -321,7 +349,9 @@ static inline int sph__isph_neighbours(sph_isph *s)
         memcpy(s->msrc, s->sm.src, (size_t)s->nm * sizeof *s->msrc);
         sph_mirror_ppe_coef(&s->sm, s->d.rho, s->ma, s->mb);
     }
+    sph__isph_tick(s, SPH_ISPH_PH_MIRRORS, &t0);
     st = sph_cells_build(&s->cells, s->n + s->nm, (const double (*)[3])s->x);
+    sph__isph_tick(s, SPH_ISPH_PH_CELLS, &t0);
     if (st != SPH_OK) {
         int e = s->cells.err_index;
         snprintf(s->msg, sizeof s->msg, "isph: neighbours at step %ld: %s (particle %d%s, at %g %g %g)",
@@ -423,7 +453,7 @@ static inline void sph__isph_shift_vectors(sph_isph *s, double dt, double umax)
 static inline int sph_isph_step(sph_isph *s)
 {
     int st, i, a, n, dim = s->d.dim;
-    double dt, lim, umax, sum2 = 0;
+    double dt, lim, umax, sum2 = 0, t0;
     sph_ppe_result res;
     s->msg[0] = 0;
     umax = sph__isph_umax(s);
@@ -448,6 +478,7 @@ static inline int sph_isph_step(sph_isph *s)
     /* 1. neighbours and volumes at x^n. */
     st = sph__isph_neighbours(s);
     if (st != SPH_OK) return st;
+    t0 = s->d.clock ? s->d.clock() : 0;
     n = s->n;
     /* 2. viscous term and predictor. */
     st = sph__isph_fill_mirror_u(s, s->u);
@@ -462,6 +493,7 @@ static inline int sph_isph_step(sph_isph *s)
             double lo = s->have_lap_old ? s->lap_old[i][a] : s->lap[i][a];
             s->ustar[i][a] = s->u[i][a] + dt * (1.5 * s->lap[i][a] - 0.5 * lo + s->d.g[a]);
         }
+    sph__isph_tick(s, SPH_ISPH_PH_PREDICTOR, &t0);
     /* 3. PPE. */
     st = sph__isph_fill_mirror_u(s, s->ustar);
     if (st != SPH_OK) return st;
@@ -472,7 +504,9 @@ static inline int sph_isph_step(sph_isph *s)
     st = sph_ppe_setup(&s->ppe, n, s->nm, s->cells.nb_start, s->cells.nb,
                        (const double (*)[3])s->x, s->V, s->msrc, s->ma, s->mb);
     if (st != SPH_OK) return st;
+    sph__isph_tick(s, SPH_ISPH_PH_PPE_SETUP, &t0);
     st = sph_ppe_solve(&s->ppe, s->rhs, s->psi, &res);
+    sph__isph_tick(s, SPH_ISPH_PH_PPE_SOLVE, &t0);
     s->ppe_iter = res.iterations;
     s->ppe_res = res.residual;
     if (st != SPH_OK) {
@@ -491,6 +525,7 @@ static inline int sph_isph_step(sph_isph *s)
             s->x[i][a] += dt * s->u[i][a];
         }
     memcpy(s->lap_old, s->lap, (size_t)n * sizeof *s->lap);
+    sph__isph_tick(s, SPH_ISPH_PH_CORRECTOR, &t0);
     s->have_lap_old = 1;
     s->t += dt;
     s->step++;
@@ -499,6 +534,7 @@ static inline int sph_isph_step(sph_isph *s)
     if (s->d.shift != SPH_ISPH_SHIFT_NONE && umax == umax) {
         st = sph__isph_neighbours(s);
         if (st != SPH_OK) return st;
+        t0 = s->d.clock ? s->d.clock() : 0;
         st = sph__isph_fill_mirror_u(s, s->u);
         if (st != SPH_OK) return st;
         sph_ops_velocity_gradient(&s->od, n, s->cells.nb_start, s->cells.nb,
@@ -514,6 +550,7 @@ static inline int sph_isph_step(sph_isph *s)
             for (a = 0; a < dim; a++) { s->u[i][a] += du[a]; s->x[i][a] += s->dr[i][a]; }
         }
         umax = sph__isph_umax(s);
+        sph__isph_tick(s, SPH_ISPH_PH_SHIFT, &t0);
     }
     s->umax = umax;
     if (!(umax == umax)) {
