@@ -60,6 +60,18 @@
  * Without walls the domain must be periodic (or the particles stay clear
  * of the box faces).
  *
+ * Open boundaries (sph_open.h) are on when the walls include velocity
+ * inlets (SPH_MESH_INLET) or pressure outlets (SPH_MESH_PRESSURE): inlet
+ * mirrors carry the profile of desc.open (u' = 2 u_in - u), outlet mirrors
+ * the Dirichlet pressure; after each move the particles past an outlet are
+ * removed and the inlets insert new ones (seeded at the first step from
+ * the first layer of the initial particles). s.n then changes: the arrays
+ * hold desc.n_max fluid rows. The solver's own arrays follow the
+ * particles; the caller's per-particle arrays follow them when attached
+ * (sph_isph_attach), or are remapped with s.new_of_old (s.remapped).
+ * Removed particles keep their order; inserted ones are appended with new
+ * ids (s.id). Counts: s.op.inserted, s.op.removed_out, s.op.removed_in.
+ *
  * Units SI: x, dx, h [m]; u [m/s]; nu [m^2/s]; g [m/s^2]; psi [m^2/s^2]
  * (p = rho psi [Pa]); t, dt [s]; V [m^dim].
  *
@@ -91,8 +103,11 @@
 #ifndef SPH_MIRROR_H
 #include "sph_mirror.h"
 #endif
-#if !defined(SPH_CELLS_H) || !defined(SPH_OPS_H) || !defined(SPH_PPE_H) || !defined(SPH_MIRROR_H)
-#error "sph_isph.h needs sph_cells.h, sph_ops.h, sph_ppe.h, sph_mirror.h, sph_mesh.h, sph_kernel.h, sph_status.h"
+#ifndef SPH_OPEN_H
+#include "sph_open.h"
+#endif
+#if !defined(SPH_CELLS_H) || !defined(SPH_OPS_H) || !defined(SPH_PPE_H) || !defined(SPH_MIRROR_H) || !defined(SPH_OPEN_H)
+#error "sph_isph.h needs sph_cells.h, sph_ops.h, sph_ppe.h, sph_mirror.h, sph_open.h, sph_mesh.h, sph_kernel.h, sph_status.h"
 #endif
 
 #include <math.h>
@@ -140,10 +155,21 @@ typedef struct sph_isph_desc {
     double rho;           /* [kg/m^3] density, for p = rho psi (0: 1000) */
     const sph_mesh *mesh;     /* 3D walls, or NULL */
     const sph_mesh2d *mesh2d; /* 2D walls, or NULL */
+    sph_open_desc open;   /* inflow of the mesh's inlet walls (sph_open.h; its
+                             dx 0: this dx). Open boundaries are on when the
+                             walls have an inlet or a pressure outlet */
+    double inlet_buffer;  /* [dx] particles closer than this to an inlet move
+                             with the inflow (0: 1; < 0: none) */
+    int n_max;            /* fluid particles the arrays can hold (0: n, or
+                             2 n with open boundaries) */
     double (*clock)(void);    /* [s] a wall clock (e.g. omp_get_wtime): when
                                  set, each phase's time is added to
                                  s.phase_time[SPH_ISPH_PH_*]; NULL: no timing */
 } sph_isph_desc;
+
+#ifndef SPH_ISPH_MAX_ATTACH
+#define SPH_ISPH_MAX_ATTACH 16
+#endif
 
 typedef struct sph_isph {
     sph_isph_desc d;
@@ -171,14 +197,36 @@ typedef struct sph_isph {
     double umax;          /* [m/s] */
     double div_rms;       /* [1/s] rms div u* / dt * dt before projection */
     double phase_time[SPH_ISPH_NPHASE]; /* [s] summed over steps (desc.clock) */
-    char msg[200];        /* reason of the last error */
+    /* Open boundaries (s.open = 1; see sph_isph_attach). */
+    int open, n_max;
+    sph_open op;          /* ports, seeds, counts inserted / removed */
+    long *id;             /* [n_max] particle ids: 0 .. n-1 at init, then
+                             next_id++ for each inserted particle */
+    long next_id;
+    unsigned char *fresh; /* [n_max] 1: inserted this step (no L^(n-1) yet) */
+    int n_old;            /* particles before the last step's removals */
+    int *new_of_old;      /* [n_max] last step: old index -> new, -1 removed
+                             (valid for n_old entries when remapped = 1) */
+    int *rmap;            /* [n_max] work array of the removals */
+    int remapped;         /* 1 if the last step removed or inserted */
+    int n_in, n_out;      /* inserted and removed by the last step */
+    int natt, seeded;
+    double buf;           /* [m] inlet buffer depth (desc.open_buffer) */
+    void *att[SPH_ISPH_MAX_ATTACH];
+    size_t att_elem[SPH_ISPH_MAX_ATTACH];
+    unsigned char *att_in[SPH_ISPH_MAX_ATTACH];
+    char msg[256];        /* reason of the last error */
 } sph_isph;
 
 static inline void sph_isph_free(sph_isph *s)
 {
+    int i;
     free(s->x); free(s->u); free(s->psi); free(s->V); free(s->msrc);
     free(s->ma); free(s->mb); free(s->ustar); free(s->lap); free(s->lap_old);
     free(s->gp); free(s->dr); free(s->G); free(s->rhs); free(s->nuv);
+    free(s->id); free(s->fresh); free(s->new_of_old); free(s->rmap);
+    for (i = 0; i < s->natt; i++) free(s->att_in[i]);
+    sph_open_free(&s->op);
     sph_cells_free(&s->cells);
     sph_ppe_free(&s->ppe);
     sph_mirror_free(&s->sm);
@@ -211,8 +259,36 @@ static inline int sph_isph_init(sph_isph *s, const sph_isph_desc *d, int n)
     s->n = n;
     if (!(s->d.rho > 0)) s->d.rho = 1000.0;
     s->walls = s->d.mesh || s->d.mesh2d;
-    cap = (size_t)n + (size_t)(s->d.mirror_cap ? s->d.mirror_cap : (s->walls ? n : 0)) + 1;
+    if (s->walls) {
+        int t, nt = s->d.mesh ? s->d.mesh->nt : s->d.mesh2d->ns;
+        const int *cond = s->d.mesh ? s->d.mesh->cond : s->d.mesh2d->cond;
+        for (t = 0; t < nt; t++)
+            if (cond[t] == SPH_MESH_INLET || cond[t] == SPH_MESH_PRESSURE) s->open = 1;
+    }
+    if (s->open) {
+        sph_open_desc od = s->d.open;
+        if (!(od.dx > 0)) od.dx = s->d.dx;
+        st = sph_open_setup(&s->op, &od, s->d.mesh, s->d.mesh2d);
+        if (st != SPH_OK) {
+            snprintf(s->msg, sizeof s->msg, "isph: %s", s->op.msg);
+            return st;
+        }
+    }
+    s->buf = (s->d.inlet_buffer == 0 ? 1.0 : s->d.inlet_buffer) * s->d.dx;
+    s->n_max = s->d.n_max > 0 ? s->d.n_max : (s->open ? 2 * n : n);
+    if (s->n_max < n) {
+        snprintf(s->msg, sizeof s->msg, "isph: n_max %d below n %d", s->n_max, n);
+        return SPH_ERR_ARG;
+    }
+    cap = (size_t)s->n_max + (size_t)(s->d.mirror_cap ? s->d.mirror_cap : (s->walls ? s->n_max : 0)) + 1;
     s->cap = (int)cap;
+    s->id = calloc((size_t)s->n_max + 1, sizeof *s->id);
+    s->fresh = calloc((size_t)s->n_max + 1, 1);
+    s->new_of_old = calloc((size_t)s->n_max + 1, sizeof *s->new_of_old);
+    s->rmap = calloc((size_t)s->n_max + 1, sizeof *s->rmap);
+    if (!s->id || !s->fresh || !s->new_of_old || !s->rmap) { sph_isph_free(s); return SPH_ERR_NOMEM; }
+    for (i = 0; i < n; i++) s->id[i] = i;
+    s->next_id = n;
     s->x = calloc(cap, sizeof *s->x); s->u = calloc(cap, sizeof *s->u);
     s->psi = calloc(cap, sizeof *s->psi); s->V = calloc(cap, sizeof *s->V);
     s->msrc = calloc(cap, sizeof *s->msrc); s->ma = calloc(cap, sizeof *s->ma);
@@ -274,6 +350,29 @@ static inline int sph_isph_init(sph_isph *s, const sph_isph_desc *d, int n)
     return SPH_OK;
 }
 
+/* Attaches a caller array of per-particle records (elem bytes each: a
+ * double, a double[7] of species, a flag) with room for s.n_max records,
+ * so that it follows the particles through open-boundary removals (stable
+ * compaction, the order of the others kept) and insertions (appended rows
+ * set to *inflow, elem bytes, copied now; NULL: zeros). Up to
+ * SPH_ISPH_MAX_ATTACH arrays. Arrays indexed some other way (bond lists)
+ * use s.new_of_old after a step with s.remapped = 1 instead. */
+static inline int sph_isph_attach(sph_isph *s, void *arr, size_t elem, const void *inflow)
+{
+    if (!arr || !elem || s->natt == SPH_ISPH_MAX_ATTACH) {
+        snprintf(s->msg, sizeof s->msg, "isph: attach: %s", !arr || !elem ? "no array" :
+                 "too many arrays (SPH_ISPH_MAX_ATTACH)");
+        return SPH_ERR_ARG;
+    }
+    s->att_in[s->natt] = calloc(1, elem);
+    if (!s->att_in[s->natt]) return SPH_ERR_NOMEM;
+    if (inflow) memcpy(s->att_in[s->natt], inflow, elem);
+    s->att[s->natt] = arr;
+    s->att_elem[s->natt] = elem;
+    s->natt++;
+    return SPH_OK;
+}
+
 /* Adds the time since *t0 to phase ph and restarts *t0 (desc.clock only). */
 static inline void sph__isph_tick(sph_isph *s, int ph, double *t0)
 {
@@ -307,6 +406,70 @@ static inline double sph__isph_umax(const sph_isph *s)
     return sqrt(m);
 }
 
+/* Removes the particles past an outlet (or back past an inlet),
+ * compacting every per-particle array in order, and composes the step's
+ * s.new_of_old with this compaction. Runs before every escape check, so a
+ * particle past an open port is never taken for an escape. */
+static inline void sph__isph_remove(sph_isph *s)
+{
+    int i, j, k, n0 = s->n, *map = s->rmap;
+    for (i = 0, j = 0; i < n0; i++) {
+        int p = sph_open_behind(&s->op, s->x[i]);
+        if (p >= 0) {
+            if (s->op.port[p].cond == SPH_MESH_INLET) s->op.removed_in++;
+            else s->op.removed_out++;
+            map[i] = -1;
+            continue;
+        }
+        map[i] = j;
+        if (j != i) {
+            memcpy(s->x[j], s->x[i], sizeof s->x[0]);
+            memcpy(s->u[j], s->u[i], sizeof s->u[0]);
+            memcpy(s->lap_old[j], s->lap_old[i], sizeof s->lap_old[0]);
+            s->psi[j] = s->psi[i];
+            s->id[j] = s->id[i];
+            s->fresh[j] = s->fresh[i];
+            for (k = 0; k < s->natt; k++) {
+                unsigned char *b = (unsigned char *)s->att[k];
+                memcpy(b + (size_t)j * s->att_elem[k], b + (size_t)i * s->att_elem[k], s->att_elem[k]);
+            }
+        }
+        j++;
+    }
+    if (j == n0) return;
+    for (i = 0; i < s->n_old; i++)
+        if (s->new_of_old[i] >= 0 && s->new_of_old[i] < n0) s->new_of_old[i] = map[s->new_of_old[i]];
+    s->n_out += n0 - j;
+    s->n = j;
+    s->remapped = 1;
+}
+
+/* Inserts the inlets' new particles for the step dt that ended at s.t
+ * (appended rows: inflow velocity, psi 0, new ids, attached arrays set to
+ * their inflow values). */
+static inline int sph__isph_insert(sph_isph *s, double dt)
+{
+    int i, a, k, room = s->n_max - s->n, cnt;
+    cnt = sph_open_advance(&s->op, dt, s->t, room, s->x + s->n, s->u + s->n);
+    if (cnt < 0) {
+        snprintf(s->msg, sizeof s->msg, "isph: inflow at step %ld needs more than the %d free "
+                 "rows: raise desc.n_max (now %d)", s->step, room, s->n_max);
+        return SPH_ERR_CAPACITY;
+    }
+    for (i = s->n; i < s->n + cnt; i++) {
+        s->psi[i] = 0;
+        for (a = 0; a < 3; a++) s->lap_old[i][a] = 0;
+        s->fresh[i] = 1;
+        s->id[i] = s->next_id++;
+        for (k = 0; k < s->natt; k++)
+            memcpy((unsigned char *)s->att[k] + (size_t)i * s->att_elem[k], s->att_in[k], s->att_elem[k]);
+    }
+    s->n += cnt;
+    s->n_in += cnt;
+    if (cnt) s->remapped = 1;
+    return SPH_OK;
+}
+
 /* Wraps, checks for escaped particles, builds the mirrors and the
  * neighbour lists of fluid + mirrors, and the volumes V = dx^dim
  * (constant: incompressible). */
@@ -315,6 +478,7 @@ static inline int sph__isph_neighbours(sph_isph *s)
     int st, i;
     double v = s->d.dim == 2 ? s->d.dx * s->d.dx : s->d.dx * s->d.dx * s->d.dx;
     double t0 = s->d.clock ? s->d.clock() : 0;
+    if (s->open) sph__isph_remove(s);
     sph_cells_wrap(&s->cells, s->n, s->x);
     s->nm = 0;
     if (s->walls) {
@@ -363,9 +527,27 @@ static inline int sph__isph_neighbours(sph_isph *s)
     return SPH_OK;
 }
 
-static inline int sph__isph_fill_mirror_u(sph_isph *s, double (*u)[3])
+/* Mirror velocities by each wall's rule; with open boundaries the inlet
+ * mirrors take the inflow profile at their foot point at time t [s]
+ * as u' = 2 u_in - u, so the wall value is u_in as on a no-slip wall. */
+static inline int sph__isph_fill_mirror_u(sph_isph *s, double (*u)[3], double t)
 {
-    if (s->walls && s->nm) sph_mirror_fill_velocity(&s->sm, s->n, u);
+    int k;
+    if (!s->walls || !s->nm) return SPH_OK;
+    sph_mirror_fill_velocity(&s->sm, s->n, u);
+    if (!s->open || !s->op.ninlet) return SPH_OK;
+    SPH_OMP(omp parallel for schedule(static))
+    for (k = 0; k < s->nm; k++) {
+        const sph_mirror_wall *w = &s->sm.w[s->sm.wall[k]];
+        double f[3], ui[3];
+        int a, p, i = s->msrc[k];
+        if (w->cond != SPH_MESH_INLET) continue;
+        for (p = 0; p < s->op.nport; p++)
+            if (s->op.port[p].cond == SPH_MESH_INLET && s->op.port[p].region == w->region) break;
+        for (a = 0; a < 3; a++) f[a] = 0.5 * (s->x[i][a] + s->x[s->n + k][a]);
+        sph_open_inflow(&s->op, p, f, t, ui);
+        for (a = 0; a < s->d.dim; a++) u[s->n + k][a] = 2.0 * ui[a] - u[i][a];
+    }
     return SPH_OK;
 }
 
@@ -448,6 +630,55 @@ static inline void sph__isph_shift_vectors(sph_isph *s, double dt, double umax)
     }
 }
 
+/* Particles closer than s.buf to an inlet plane move with the inflow
+ * velocity at time t [s]. */
+static inline void sph__isph_inlet_buffer(sph_isph *s, double t)
+{
+    int i, n = s->n;
+    SPH_OMP(omp parallel for schedule(static))
+    for (i = 0; i < n; i++) {
+        int p, a;
+        for (p = 0; p < s->op.nport; p++) {
+            const sph_open_port *P = &s->op.port[p];
+            double e[3], dn = 0, r2 = 0;
+            if (P->cond != SPH_MESH_INLET) continue;
+            for (a = 0; a < 3; a++) e[a] = s->x[i][a] - P->c[a];
+            for (a = 0; a < 3; a++) dn += e[a] * P->n[a];
+            if (dn >= s->buf || dn < 0) continue;
+            for (a = 0; a < 3; a++) r2 += (e[a] - dn * P->n[a]) * (e[a] - dn * P->n[a]);
+            if (r2 > P->radius * P->radius) continue;
+            sph_open_inflow(&s->op, p, s->x[i], t, s->u[i]);
+            break;
+        }
+    }
+}
+
+/* Within 2h of an open port the shift keeps only its part along the
+ * port's plane: the mirrors behind a port are images, not a wall, and the
+ * full Xu / Lind shift would push particles away from an outlet against
+ * the flow (they pile up there: seen in tests/test_isph_open.c) and off
+ * the inlet lattice the seeds continue. */
+static inline void sph__isph_shift_ports(sph_isph *s)
+{
+    int i, n = s->n;
+    double r = 2.0 * s->h;
+    SPH_OMP(omp parallel for schedule(static))
+    for (i = 0; i < n; i++) {
+        int p, a;
+        for (p = 0; p < s->op.nport; p++) {
+            const sph_open_port *P = &s->op.port[p];
+            double e[3], dn = 0, r2 = 0, R = P->radius + s->d.dx, dd = 0;
+            for (a = 0; a < 3; a++) e[a] = s->x[i][a] - P->c[a];
+            for (a = 0; a < 3; a++) dn += e[a] * P->n[a];
+            if (dn >= r) continue;
+            for (a = 0; a < 3; a++) r2 += (e[a] - dn * P->n[a]) * (e[a] - dn * P->n[a]);
+            if (r2 > R * R) continue;
+            for (a = 0; a < 3; a++) dd += s->dr[i][a] * P->n[a];
+            for (a = 0; a < 3; a++) s->dr[i][a] -= dd * P->n[a];
+        }
+    }
+}
+
 /* One fractional step of s->dt (chosen at the end of the previous step, or
  * from the limits on the first). Advances s->t. */
 static inline int sph_isph_step(sph_isph *s)
@@ -475,13 +706,25 @@ static inline int sph_isph_step(sph_isph *s)
         s->dt = lim < HUGE_VAL ? lim : (s->d.dt_init > 0 ? s->d.dt_init : 1e-3);
     }
     dt = s->dt;
+    if (s->open && !s->seeded && s->op.ninlet) {
+        st = sph_open_seed(&s->op, s->n, (const double (*)[3])s->x);
+        if (st != SPH_OK) {
+            snprintf(s->msg, sizeof s->msg, "isph: %s", s->op.msg);
+            return st;
+        }
+    }
+    s->seeded = 1;
+    s->n_old = s->n;
+    s->n_in = s->n_out = 0;
+    s->remapped = 0;
+    for (i = 0; i < s->n; i++) s->new_of_old[i] = i;
     /* 1. neighbours and volumes at x^n. */
     st = sph__isph_neighbours(s);
     if (st != SPH_OK) return st;
     t0 = s->d.clock ? s->d.clock() : 0;
     n = s->n;
     /* 2. viscous term and predictor. */
-    st = sph__isph_fill_mirror_u(s, s->u);
+    st = sph__isph_fill_mirror_u(s, s->u, s->t);
     if (st != SPH_OK) return st;
     sph_ops_laplacian_vec(&s->od, n, s->cells.nb_start, s->cells.nb,
                           (const double (*)[3])s->x, s->V, s->nuv,
@@ -490,12 +733,12 @@ static inline int sph_isph_step(sph_isph *s)
     SPH_OMP(omp parallel for schedule(static) private(a))
     for (i = 0; i < n; i++)
         for (a = 0; a < dim; a++) {
-            double lo = s->have_lap_old ? s->lap_old[i][a] : s->lap[i][a];
+            double lo = s->have_lap_old && !s->fresh[i] ? s->lap_old[i][a] : s->lap[i][a];
             s->ustar[i][a] = s->u[i][a] + dt * (1.5 * s->lap[i][a] - 0.5 * lo + s->d.g[a]);
         }
     sph__isph_tick(s, SPH_ISPH_PH_PREDICTOR, &t0);
     /* 3. PPE. */
-    st = sph__isph_fill_mirror_u(s, s->ustar);
+    st = sph__isph_fill_mirror_u(s, s->ustar, s->t + dt);
     if (st != SPH_OK) return st;
     sph_ops_divergence(&s->od, n, s->cells.nb_start, s->cells.nb, (const double (*)[3])s->x,
                        s->V, (const double (*)[3])s->ustar, s->rhs);
@@ -522,25 +765,37 @@ static inline int sph_isph_step(sph_isph *s)
     for (i = 0; i < n; i++)
         for (a = 0; a < dim; a++) {
             s->u[i][a] = s->ustar[i][a] - dt * s->gp[i][a];
-            s->x[i][a] += dt * s->u[i][a];
         }
+    if (s->open && s->op.ninlet && s->buf > 0) sph__isph_inlet_buffer(s, s->t + dt);
+    SPH_OMP(omp parallel for schedule(static) private(a))
+    for (i = 0; i < n; i++)
+        for (a = 0; a < dim; a++) s->x[i][a] += dt * s->u[i][a];
     memcpy(s->lap_old, s->lap, (size_t)n * sizeof *s->lap);
+    memset(s->fresh, 0, (size_t)n);
     sph__isph_tick(s, SPH_ISPH_PH_CORRECTOR, &t0);
     s->have_lap_old = 1;
     s->t += dt;
     s->step++;
+    if (s->open) {
+        st = sph__isph_insert(s, dt);
+        if (st != SPH_OK) return st;
+        n = s->n;
+    }
+    sph__isph_tick(s, SPH_ISPH_PH_OPEN, &t0);
     umax = sph__isph_umax(s);
     /* 5. shifting with the lists of x^(n+1). */
     if (s->d.shift != SPH_ISPH_SHIFT_NONE && umax == umax) {
         st = sph__isph_neighbours(s);
         if (st != SPH_OK) return st;
+        n = s->n;
         t0 = s->d.clock ? s->d.clock() : 0;
-        st = sph__isph_fill_mirror_u(s, s->u);
+        st = sph__isph_fill_mirror_u(s, s->u, s->t);
         if (st != SPH_OK) return st;
         sph_ops_velocity_gradient(&s->od, n, s->cells.nb_start, s->cells.nb,
                                   (const double (*)[3])s->x, s->V, NULL,
                                   (const double (*)[3])s->u, s->G);
         sph__isph_shift_vectors(s, dt, umax);
+        if (s->open) sph__isph_shift_ports(s);
         SPH_OMP(omp parallel for schedule(static) private(a))
         for (i = 0; i < n; i++) {
             double du[3] = {0, 0, 0};

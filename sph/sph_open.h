@@ -1,0 +1,375 @@
+/* sph_open.h - open boundaries: velocity inlets that insert particles with
+ * a prescribed profile or flow rate, and pressure outlets that remove them.
+ *
+ * Needs sph_status.h and sph_mesh.h beside it (layer 2); libc and libm.
+ * sph_isph.h drives it when its mesh has inlet or outlet walls; it can be
+ * used alone with any particle code:
+ *     sph_open o;
+ *     sph_open_desc d = {0};
+ *     d.dx = dx; d.profile = SPH_OPEN_PARABOLIC; d.u_mean = 0.16;  // [m], [m/s]
+ *     if (sph_open_setup(&o, &d, &mesh, NULL) != SPH_OK) ... o.msg
+ *     sph_open_seed(&o, n, x);              // once, from the initial fill
+ *     each step, after the particles moved by dt to time t:
+ *         for (i...) if (sph_open_behind(&o, x[i]) >= 0) remove i
+ *         k = sph_open_advance(&o, dt, t, room, xnew, unew);  // k new particles
+ *     sph_open_free(&o);
+ *
+ * Ports. Every group of triangles (3D) or segments (2D) with the same
+ * condition (SPH_MESH_INLET or SPH_MESH_PRESSURE) and region tag is one
+ * port and must be planar (a disc, a rectangle, a line in 2D). Setup finds
+ * its inward normal n (into the fluid), centroid c, area A ([m^2], in 2D
+ * the length [m]) and radius R (the farthest node from c: the disc's
+ * radius, the half width of a 2D inlet).
+ *
+ * Outlets (thesis ref. [67], Monteleone et al. 2017): the pressure comes
+ * through the mirrors (psi' = 2 p_w / rho - psi, sph_mirror.h); a particle
+ * that has crossed the outlet plane (n.(x - c) < 0 within R + tol of the
+ * port's axis) is removed (sph_open_behind). The same test at an inlet
+ * catches a particle pushed back upstream: it is removed and counted in
+ * removed_in, so the mass balance stays exact in the counts.
+ *
+ * Inlets. Seeds are the foot points on the inlet plane of the first layer
+ * of the initial particles (those closer than dx to the plane): new
+ * particles then continue the lattice the case was filled with, whatever
+ * the inlet's shape. Each seed k carries a phase phi_k [m], the normal
+ * position of the next particle still upstream (phi_k = d_k - dx for a
+ * first-layer particle at distance d_k). Each step phi_k += u_n(seed) dt;
+ * when phi_k >= 0 a particle is inserted at seed + phi_k n with the inflow
+ * velocity and phi_k -= dx. So each seed inserts u_n / dx particles per
+ * second: the volume inflow is sum_k u_n,k dx^(dim-1), which setup makes
+ * equal to the prescribed rate Q = u_mean A (or desc.q) by scaling the
+ * profile over the seeds (the discrete seeds do not tile A exactly).
+ * Profiles: SPH_OPEN_FLAT, u = U n; SPH_OPEN_PARABOLIC, u = u_max (1 -
+ * r^2 / R^2) n, r the distance from the port's centroid (in 3D a disc; in
+ * 2D a channel), u_max 2 U (3D) or 1.5 U (2D) before the scaling. With no
+ * u_mean and no q, an inlet takes the flat normal speed of its walls'
+ * values (val . n). desc.ramp [s] > 0 ramps the inflow as
+ * (1 - cos(pi t / ramp)) / 2 to spare the start an impulsive pressure.
+ * The inlet mirrors take the same profile at their foot point (the solver
+ * applies it as u' = 2 u_in - u, so the wall value is u_in).
+ *
+ * Units SI: x, dx [m]; u [m/s]; q [m^3/s] (3D) or [m^2/s] (2D); t [s].
+ * Memory: sph_open_setup allocates the seeds (sph_open_seed, grown as
+ * needed); sph_open_free releases them. No globals, no output.
+ * Errors: SPH_ERR_ARG with o.msg (a port not planar, bad desc, no seed).
+ *
+ * History: 2026-12 first version.
+ */
+#ifndef SPH_OPEN_H
+#define SPH_OPEN_H
+
+#ifndef SPH_MESH_H
+#include "sph_mesh.h"
+#endif
+#ifndef SPH_MESH_H
+#error "sph_open.h needs sph_mesh.h and sph_status.h"
+#endif
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef SPH_OPEN_MAX_PORTS
+#define SPH_OPEN_MAX_PORTS 16
+#endif
+
+enum { SPH_OPEN_FLAT = 0, SPH_OPEN_PARABOLIC = 1 };
+
+typedef struct sph_open_desc {
+    double dx;      /* [m] particle spacing (> 0) */
+    int profile;    /* SPH_OPEN_FLAT (0) or SPH_OPEN_PARABOLIC */
+    double u_mean;  /* [m/s] mean inflow speed of every inlet (0: see q) */
+    double q;       /* [m^3/s] (3D) / [m^2/s] (2D) flow rate of every inlet;
+                       used when u_mean = 0; both 0: the walls' values */
+    double ramp;    /* [s] smooth start of the inflow (0: none) */
+} sph_open_desc;
+
+typedef struct sph_open_port {
+    int cond, region;   /* SPH_MESH_INLET or SPH_MESH_PRESSURE; tag */
+    double n[3];        /* unit inward normal */
+    double c[3];        /* [m] centroid */
+    double area;        /* [m^2] (2D: [m]) */
+    double radius;      /* [m] farthest node from c */
+    double u_mean;      /* [m/s] mean normal inflow speed (inlets) */
+    double scale;       /* [-] profile factor making the seeds' rate A u_mean */
+    int nseed;          /* seeds on this port */
+} sph_open_port;
+
+typedef struct sph_open {
+    sph_open_desc d;
+    int dim, nport, ninlet;
+    sph_open_port port[SPH_OPEN_MAX_PORTS];
+    int nseed, cap_seed;
+    double (*seed)[3];  /* [nseed] foot points on the inlet planes [m] */
+    double *phase;      /* [nseed] phi_k [m] */
+    int *seed_port;     /* [nseed] */
+    long inserted, removed_out, removed_in; /* counts since setup */
+    char msg[200];
+} sph_open;
+
+static inline void sph_open_free(sph_open *o)
+{
+    free(o->seed); free(o->phase); free(o->seed_port);
+    memset(o, 0, sizeof *o);
+}
+
+/* Adds node p of a (cond, region) group; the group's sums live in port. */
+static inline int sph__open_port_of(sph_open *o, int cond, int region)
+{
+    int p;
+    for (p = 0; p < o->nport; p++)
+        if (o->port[p].cond == cond && o->port[p].region == region) return p;
+    if (o->nport == SPH_OPEN_MAX_PORTS) return -1;
+    memset(&o->port[o->nport], 0, sizeof o->port[0]);
+    o->port[o->nport].cond = cond;
+    o->port[o->nport].region = region;
+    return o->nport++;
+}
+
+/* Ports from mesh (3D) or mesh2d (2D), exactly one of them non-NULL. */
+static inline int sph_open_setup(sph_open *o, const sph_open_desc *d, const sph_mesh *mesh,
+                                 const sph_mesh2d *mesh2d)
+{
+    int pass, t, p, a, nt;
+    double size = 0, lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    memset(o, 0, sizeof *o);
+    if (!d || !(d->dx > 0) || !isfinite(d->dx) || (!mesh == !mesh2d) || d->u_mean < 0 ||
+        d->q < 0 || d->ramp < 0 || (d->profile != SPH_OPEN_FLAT && d->profile != SPH_OPEN_PARABOLIC)) {
+        snprintf(o->msg, sizeof o->msg, "open: bad desc (dx %g, profile %d, u_mean %g, q %g)",
+                 d ? d->dx : 0.0, d ? d->profile : 0, d ? d->u_mean : 0.0, d ? d->q : 0.0);
+        return SPH_ERR_ARG;
+    }
+    o->d = *d;
+    o->dim = mesh ? 3 : 2;
+    nt = mesh ? mesh->nt : mesh2d->ns;
+    for (t = 0; t < (mesh ? mesh->nn : mesh2d->nn); t++)
+        for (a = 0; a < 3; a++) {
+            double v = mesh ? mesh->x[t][a] : mesh2d->x[t][a];
+            lo[a] = fmin(lo[a], v); hi[a] = fmax(hi[a], v);
+        }
+    for (a = 0; a < 3; a++) size += (hi[a] - lo[a]) * (hi[a] - lo[a]);
+    size = sqrt(size);
+    /* pass 0: area-weighted normal and centroid; pass 1: planarity, radius */
+    for (pass = 0; pass < 2; pass++) {
+        for (t = 0; t < nt; t++) {
+            int cond = mesh ? mesh->cond[t] : mesh2d->cond[t];
+            int reg = mesh ? mesh->region[t] : mesh2d->region[t];
+            int nv = mesh ? 3 : 2, k;
+            double nr[3], A = mesh ? mesh->area[t] : mesh2d->len[t], cen[3] = {0, 0, 0};
+            sph_open_port *P;
+            if (cond != SPH_MESH_INLET && cond != SPH_MESH_PRESSURE) continue;
+            p = sph__open_port_of(o, cond, reg);
+            if (p < 0) {
+                snprintf(o->msg, sizeof o->msg, "open: more than %d inlet/outlet groups",
+                         SPH_OPEN_MAX_PORTS);
+                return SPH_ERR_ARG;
+            }
+            P = &o->port[p];
+            for (a = 0; a < 3; a++) nr[a] = mesh ? mesh->plane[t][a] : (a < 2 ? mesh2d->line[t][a] : 0.0);
+            for (k = 0; k < nv; k++) {
+                int node = mesh ? mesh->tri[t][k] : mesh2d->seg[t][k];
+                const double *v = mesh ? mesh->x[node] : mesh2d->x[node];
+                for (a = 0; a < 3; a++) cen[a] += v[a] / nv;
+                if (pass == 1) {
+                    double e[3], r2 = 0, dn = 0;
+                    for (a = 0; a < 3; a++) e[a] = v[a] - P->c[a];
+                    for (a = 0; a < 3; a++) dn += e[a] * P->n[a];
+                    for (a = 0; a < 3; a++) r2 += (e[a] - dn * P->n[a]) * (e[a] - dn * P->n[a]);
+                    P->radius = fmax(P->radius, sqrt(r2));
+                    if (fabs(dn) > 1e-6 * size) {
+                        snprintf(o->msg, sizeof o->msg, "open: %s region %d is not planar "
+                                 "(a node %.3g m off its plane)", cond == SPH_MESH_INLET ?
+                                 "inlet" : "outlet", reg, dn);
+                        return SPH_ERR_ARG;
+                    }
+                }
+            }
+            if (pass == 0) {
+                for (a = 0; a < 3; a++) { P->n[a] += A * nr[a]; P->c[a] += A * cen[a]; }
+                P->area += A;
+            } else {
+                double dot = 0;
+                for (a = 0; a < 3; a++) dot += nr[a] * P->n[a];
+                if (A > 0 && dot < 1 - 1e-6) {
+                    snprintf(o->msg, sizeof o->msg, "open: %s region %d is not planar "
+                             "(normals differ by %.3g rad)", cond == SPH_MESH_INLET ? "inlet" :
+                             "outlet", reg, acos(fmax(-1.0, fmin(1.0, dot))));
+                    return SPH_ERR_ARG;
+                }
+                if (cond == SPH_MESH_INLET && o->d.u_mean == 0 && o->d.q == 0) {
+                    const double *val = mesh ? mesh->val[t] : mesh2d->val[t];
+                    double un = 0;
+                    for (a = 0; a < 3; a++) un += val[a] * P->n[a];
+                    P->u_mean += un * A / P->area;
+                }
+            }
+        }
+        if (pass == 0)
+            for (p = 0; p < o->nport; p++) {
+                sph_open_port *P = &o->port[p];
+                double len = sqrt(P->n[0] * P->n[0] + P->n[1] * P->n[1] + P->n[2] * P->n[2]);
+                if (!(P->area > 0) || !(len > 0)) {
+                    snprintf(o->msg, sizeof o->msg, "open: port region %d has no area", P->region);
+                    return SPH_ERR_ARG;
+                }
+                for (a = 0; a < 3; a++) { P->n[a] /= len; P->c[a] /= P->area; }
+            }
+    }
+    for (p = 0; p < o->nport; p++) {
+        sph_open_port *P = &o->port[p];
+        if (P->cond != SPH_MESH_INLET) continue;
+        o->ninlet++;
+        if (o->d.u_mean > 0) P->u_mean = o->d.u_mean;
+        else if (o->d.q > 0) P->u_mean = o->d.q / P->area;
+        P->scale = 1.0;
+    }
+    return SPH_OK;
+}
+
+/* Profile shape at x on port P (before the seeds' scaling) [m/s]. */
+static inline double sph__open_shape(const sph_open *o, const sph_open_port *P, const double *x)
+{
+    double e[3], dn = 0, r2 = 0, s;
+    int a;
+    if (o->d.profile == SPH_OPEN_FLAT) return P->u_mean;
+    for (a = 0; a < 3; a++) e[a] = x[a] - P->c[a];
+    for (a = 0; a < 3; a++) dn += e[a] * P->n[a];
+    for (a = 0; a < 3; a++) r2 += (e[a] - dn * P->n[a]) * (e[a] - dn * P->n[a]);
+    s = 1.0 - r2 / (P->radius * P->radius);
+    return (o->dim == 3 ? 2.0 : 1.5) * P->u_mean * (s > 0 ? s : 0.0);
+}
+
+/* Ramp factor at time t [s]. */
+static inline double sph__open_ramp(const sph_open *o, double t)
+{
+    if (!(o->d.ramp > 0) || t >= o->d.ramp) return 1.0;
+    if (t <= 0) return 0.0;
+    return 0.5 * (1.0 - cos(3.14159265358979323846 * t / o->d.ramp));
+}
+
+/* Inflow velocity u [m/s] at x [m] on port p at time t [s]; 0 for an outlet. */
+static inline void sph_open_inflow(const sph_open *o, int p, const double *x, double t,
+                                   double u[3])
+{
+    const sph_open_port *P = &o->port[p];
+    double s = 0;
+    int a;
+    if (P->cond == SPH_MESH_INLET) s = P->scale * sph__open_shape(o, P, x) * sph__open_ramp(o, t);
+    for (a = 0; a < 3; a++) u[a] = s * P->n[a];
+}
+
+/* Port whose plane x has crossed (n.(x - c) < 0, within radius + dx of the
+ * centroid along the plane), or -1. */
+static inline int sph_open_behind(const sph_open *o, const double *x)
+{
+    int p, a;
+    for (p = 0; p < o->nport; p++) {
+        const sph_open_port *P = &o->port[p];
+        double e[3], dn = 0, r2 = 0, R = P->radius + o->d.dx;
+        for (a = 0; a < 3; a++) e[a] = x[a] - P->c[a];
+        for (a = 0; a < 3; a++) dn += e[a] * P->n[a];
+        if (!(dn < 0) || dn < -2.0 * R) continue;
+        for (a = 0; a < 3; a++) r2 += (e[a] - dn * P->n[a]) * (e[a] - dn * P->n[a]);
+        if (r2 <= R * R) return p;
+    }
+    return -1;
+}
+
+/* Seeds from the first layer of x (n rows): every particle closer than dx
+ * to an inlet plane and inside its radius. Replaces earlier seeds; scales
+ * each inlet's profile so that sum_k u_n,k dx^(dim-1) = A u_mean. */
+static inline int sph_open_seed(sph_open *o, int n, const double (*x)[3])
+{
+    int i, p, a;
+    double dx = o->d.dx, w = o->dim == 3 ? dx * dx : dx;
+    o->nseed = 0;
+    for (p = 0; p < o->nport; p++) o->port[p].nseed = 0;
+    for (i = 0; i < n; i++)
+        for (p = 0; p < o->nport; p++) {
+            sph_open_port *P = &o->port[p];
+            double e[3], dn = 0, r2 = 0;
+            if (P->cond != SPH_MESH_INLET) continue;
+            for (a = 0; a < 3; a++) e[a] = x[i][a] - P->c[a];
+            for (a = 0; a < 3; a++) dn += e[a] * P->n[a];
+            if (!(dn >= 0 && dn < dx * (1 - 1e-9))) continue;
+            for (a = 0; a < 3; a++) r2 += (e[a] - dn * P->n[a]) * (e[a] - dn * P->n[a]);
+            if (r2 > P->radius * P->radius) continue;
+            if (o->nseed == o->cap_seed) {
+                int c = o->cap_seed ? 2 * o->cap_seed : 256;
+                double (*s)[3] = realloc(o->seed, (size_t)c * sizeof *s);
+                double *ph;
+                int *sp;
+                if (!s) return SPH_ERR_NOMEM;
+                o->seed = s;
+                ph = realloc(o->phase, (size_t)c * sizeof *ph);
+                if (!ph) return SPH_ERR_NOMEM;
+                o->phase = ph;
+                sp = realloc(o->seed_port, (size_t)c * sizeof *sp);
+                if (!sp) return SPH_ERR_NOMEM;
+                o->seed_port = sp;
+                o->cap_seed = c;
+            }
+            for (a = 0; a < 3; a++) o->seed[o->nseed][a] = x[i][a] - dn * P->n[a];
+            o->phase[o->nseed] = dn - dx;
+            o->seed_port[o->nseed] = p;
+            o->nseed++;
+            P->nseed++;
+            break;
+        }
+    for (p = 0; p < o->nport; p++) {
+        sph_open_port *P = &o->port[p];
+        double q = 0;
+        int k;
+        if (P->cond != SPH_MESH_INLET) continue;
+        if (!P->nseed) {
+            snprintf(o->msg, sizeof o->msg, "open: inlet region %d has no particle within dx "
+                     "of its plane to seed from", P->region);
+            return SPH_ERR_ARG;
+        }
+        for (k = 0; k < o->nseed; k++)
+            if (o->seed_port[k] == p) q += sph__open_shape(o, P, o->seed[k]) * w;
+        P->scale = q > 0 ? P->u_mean * P->area / q : 0.0;
+    }
+    return SPH_OK;
+}
+
+/* Advances the seeds by dt [s] to time t [s] (the end of the step) and
+ * writes up to room new particles (positions xn [m], velocities un
+ * [m/s]); returns how many, or SPH_ERR_CAPACITY if room is too small (the
+ * seeds are then left as they were). */
+static inline int sph_open_advance(sph_open *o, double dt, double t, int room,
+                                   double (*xn)[3], double (*un)[3])
+{
+    int k, cnt = 0, a;
+    double dx = o->d.dx;
+    /* count first, so a failure changes nothing */
+    for (k = 0; k < o->nseed; k++) {
+        const sph_open_port *P = &o->port[o->seed_port[k]];
+        double u[3], un_, ph;
+        sph_open_inflow(o, o->seed_port[k], o->seed[k], t, u);
+        un_ = u[0] * P->n[0] + u[1] * P->n[1] + u[2] * P->n[2];
+        for (ph = o->phase[k] + un_ * dt; ph >= 0; ph -= dx) cnt++;
+    }
+    if (cnt > room) return SPH_ERR_CAPACITY;
+    cnt = 0;
+    for (k = 0; k < o->nseed; k++) {
+        const sph_open_port *P = &o->port[o->seed_port[k]];
+        double u[3], un_;
+        sph_open_inflow(o, o->seed_port[k], o->seed[k], t, u);
+        un_ = u[0] * P->n[0] + u[1] * P->n[1] + u[2] * P->n[2];
+        o->phase[k] += un_ * dt;
+        while (o->phase[k] >= 0) {
+            for (a = 0; a < 3; a++) {
+                xn[cnt][a] = o->seed[k][a] + o->phase[k] * P->n[a];
+                un[cnt][a] = u[a];
+            }
+            cnt++;
+            o->phase[k] -= dx;
+        }
+    }
+    o->inserted += cnt;
+    return cnt;
+}
+
+#endif /* SPH_OPEN_H */
