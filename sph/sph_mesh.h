@@ -1814,6 +1814,32 @@ static inline int sph_mesh_build_pipe(double l, double d, double h, sph_mesh *m)
     return sph_mesh_build_expansion(l, d, 0.0, 0.0, h, m);
 }
 
+/* Open tube: the side wall of sph_mesh_build_pipe alone (no caps), along x,
+ * 0 <= x <= l [m], diameter d [m], axis y = z = 0, adherence, region WALL,
+ * normals towards the axis; the same nodes and triangles as that pipe's
+ * side for the same l, d, h [m]: a regular polygon of an even number >= 12
+ * of sides about h long, nodes at angles -pi + 2 pi j / n (so
+ * sph_mesh_build_pipe's closed mesh can be filled with sph_mesh_fill for
+ * this tube's particles; a Cartesian lattice leaves gaps up to 3dx/2 next
+ * to a curved wall, tests/test_isph_pipe.c fills rings instead). For a pipe
+ * periodic in x over [0, l]: the ends are open edges, so the checks run
+ * without SPH_MESH_CHECK_CLOSED (orientation is still checked), and the
+ * escape check must be sph_mirror_escaped_open. m must be empty; on
+ * failure it is freed. */
+static inline int sph_mesh_build_tube(double l, double d, double h, sph_mesh *m)
+{
+    double r = 0.5 * d;
+    int st;
+    sph_mesh_init(m);
+    if (!(l > 0) || !(d > 0) || !(h > 0)) return SPH_ERR_ARG;
+    st = sph__mesh_pipe_side(m, 0, l, r, sph__mesh_nth(r, h), sph__mesh_nseg(l, h, 1),
+                             SPH_MESH_ADHERENCE, SPH_MESH_REGION_WALL);
+    if (!st) st = sph_mesh_weld(m, 1e-9 * (l + d));
+    if (!st) st = sph_mesh_check(m, SPH_MESH_CHECK_CLOSED, NULL);
+    if (st) sph_mesh_free(m);
+    return st;
+}
+
 /* Sphere of radius r [m] about c [m]: the icosahedron, each face split into
  * k^2 triangles (k from the target edge h), projected onto the sphere.
  * Adherence, region WALL. m must be empty; on failure it is freed. */
