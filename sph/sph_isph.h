@@ -18,6 +18,10 @@
  *         if (st != SPH_OK) { fprintf(stderr, "%s: %s\n", sph_status_str(st), s.msg); break; }
  *     }
  *     sph_isph_free(&s);
+ * A case with more physics splits the step: sph_isph_begin (dt, open-port
+ * removals, mirrors, neighbour lists of x^n), then its own work on those
+ * lists (species, spring forces into s.fext, per-particle s.nuv), then
+ * sph_isph_finish (the rest); s.dt_ext adds its own dt limit.
  *
  * One step (thesis Steps 6-16; MODEL.md section 3), from x^n, u^n:
  *   1. neighbours of x^n (cells over fluid + mirrors), volumes V;
@@ -210,7 +214,11 @@ typedef struct sph_isph {
     int *rmap;            /* [n_max] work array of the removals */
     int remapped;         /* 1 if the last step removed or inserted */
     int n_in, n_out;      /* inserted and removed by the last step */
-    int natt, seeded;
+    int natt, seeded, begun;
+    double (*fext)[3];    /* [cap] force per unit mass of this step [m/s^2]
+                             (set between sph_isph_begin and _finish) */
+    double dt_ext;        /* [s] the caller's extra dt limit (springs,
+                             species diffusion; 0: none) */
     double buf;           /* [m] inlet buffer depth (desc.open_buffer) */
     void *att[SPH_ISPH_MAX_ATTACH];
     size_t att_elem[SPH_ISPH_MAX_ATTACH];
@@ -224,6 +232,7 @@ static inline void sph_isph_free(sph_isph *s)
     free(s->x); free(s->u); free(s->psi); free(s->V); free(s->msrc);
     free(s->ma); free(s->mb); free(s->ustar); free(s->lap); free(s->lap_old);
     free(s->gp); free(s->dr); free(s->G); free(s->rhs); free(s->nuv);
+    free(s->fext);
     free(s->id); free(s->fresh); free(s->new_of_old); free(s->rmap);
     for (i = 0; i < s->natt; i++) free(s->att_in[i]);
     sph_open_free(&s->op);
@@ -286,7 +295,8 @@ static inline int sph_isph_init(sph_isph *s, const sph_isph_desc *d, int n)
     s->fresh = calloc((size_t)s->n_max + 1, 1);
     s->new_of_old = calloc((size_t)s->n_max + 1, sizeof *s->new_of_old);
     s->rmap = calloc((size_t)s->n_max + 1, sizeof *s->rmap);
-    if (!s->id || !s->fresh || !s->new_of_old || !s->rmap) { sph_isph_free(s); return SPH_ERR_NOMEM; }
+    s->fext = calloc(cap, sizeof *s->fext);
+    if (!s->id || !s->fresh || !s->new_of_old || !s->rmap || !s->fext) { sph_isph_free(s); return SPH_ERR_NOMEM; }
     for (i = 0; i < n; i++) s->id[i] = i;
     s->next_id = n;
     s->x = calloc(cap, sizeof *s->x); s->u = calloc(cap, sizeof *s->u);
@@ -392,6 +402,7 @@ static inline double sph_isph_dt_limit(const sph_isph *s, double umax)
     if (s->d.nu > 0) dt = fmin(dt, 0.1 * s->h * s->h / s->d.nu);
     if (gm > 0) dt = fmin(dt, 0.25 * sqrt(s->h / gm));
     if (s->d.dt_max > 0) dt = fmin(dt, s->d.dt_max);
+    if (s->dt_ext > 0) dt = fmin(dt, s->dt_ext);
     return dt;
 }
 
@@ -679,14 +690,20 @@ static inline void sph__isph_shift_ports(sph_isph *s)
     }
 }
 
-/* One fractional step of s->dt (chosen at the end of the previous step, or
- * from the limits on the first). Advances s->t. */
-static inline int sph_isph_step(sph_isph *s)
+/* First half of a step, for a caller that adds physics between the
+ * neighbour search and the predictor (species, springs: sph_thrombus.h):
+ * picks dt (s.dt, within s.dt_ext when > 0), removes particles past the
+ * open ports, generates the mirrors and builds the neighbour lists of
+ * x^n. Leaves with s.n fluid rows, s.nm mirrors at x[n..n+nm), s.cells
+ * lists over both, s.V, and s.fext zeroed: the caller may then add a
+ * force per unit mass [m/s^2] to s.fext[i] and change s.nuv[i] for this
+ * step, and must call sph_isph_finish next. */
+static inline int sph_isph_begin(sph_isph *s)
 {
-    int st, i, a, n, dim = s->d.dim;
-    double dt, lim, umax, sum2 = 0, t0;
-    sph_ppe_result res;
+    int st, i;
+    double lim, umax;
     s->msg[0] = 0;
+    s->begun = 0;
     umax = sph__isph_umax(s);
     if (!(umax == umax)) {
         snprintf(s->msg, sizeof s->msg, "isph: NaN velocity before step %ld", s->step);
@@ -705,7 +722,6 @@ static inline int sph_isph_step(sph_isph *s)
     } else if (!(s->dt > 0) || s->dt > lim) {
         s->dt = lim < HUGE_VAL ? lim : (s->d.dt_init > 0 ? s->d.dt_init : 1e-3);
     }
-    dt = s->dt;
     if (s->open && !s->seeded && s->op.ninlet) {
         st = sph_open_seed(&s->op, s->n, (const double (*)[3])s->x);
         if (st != SPH_OK) {
@@ -721,8 +737,24 @@ static inline int sph_isph_step(sph_isph *s)
     /* 1. neighbours and volumes at x^n. */
     st = sph__isph_neighbours(s);
     if (st != SPH_OK) return st;
+    memset(s->fext, 0, (size_t)s->n * sizeof *s->fext);
+    s->begun = 1;
+    return SPH_OK;
+}
+
+/* Second half of the step begun by sph_isph_begin: predictor (with
+ * s.fext), PPE, corrector, move, inflow, shifting, next dt. Advances s.t. */
+static inline int sph_isph_finish(sph_isph *s)
+{
+    int st, i, a, n = s->n, dim = s->d.dim;
+    double dt = s->dt, lim, umax, sum2 = 0, t0;
+    sph_ppe_result res;
+    if (!s->begun) {
+        snprintf(s->msg, sizeof s->msg, "isph: finish without begin");
+        return SPH_ERR_ARG;
+    }
+    s->begun = 0;
     t0 = s->d.clock ? s->d.clock() : 0;
-    n = s->n;
     /* 2. viscous term and predictor. */
     st = sph__isph_fill_mirror_u(s, s->u, s->t);
     if (st != SPH_OK) return st;
@@ -734,7 +766,8 @@ static inline int sph_isph_step(sph_isph *s)
     for (i = 0; i < n; i++)
         for (a = 0; a < dim; a++) {
             double lo = s->have_lap_old && !s->fresh[i] ? s->lap_old[i][a] : s->lap[i][a];
-            s->ustar[i][a] = s->u[i][a] + dt * (1.5 * s->lap[i][a] - 0.5 * lo + s->d.g[a]);
+            s->ustar[i][a] = s->u[i][a] + dt * (1.5 * s->lap[i][a] - 0.5 * lo + s->d.g[a] +
+                                                s->fext[i][a]);
         }
     sph__isph_tick(s, SPH_ISPH_PH_PREDICTOR, &t0);
     /* 3. PPE. */
@@ -823,6 +856,13 @@ static inline int sph_isph_step(sph_isph *s)
         s->dt = lim < HUGE_VAL ? lim : dt;
     }
     return SPH_OK;
+}
+
+/* One fractional step of s.dt: sph_isph_begin then sph_isph_finish. */
+static inline int sph_isph_step(sph_isph *s)
+{
+    int st = sph_isph_begin(s);
+    return st != SPH_OK ? st : sph_isph_finish(s);
 }
 
 #endif /* SPH_ISPH_H */
