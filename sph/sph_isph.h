@@ -396,10 +396,14 @@ static inline void sph__isph_tick(sph_isph *s, int ph, double *t0)
 /* Largest dt the limits allow for the current velocities [s]. */
 static inline double sph_isph_dt_limit(const sph_isph *s, double umax)
 {
-    double dt = HUGE_VAL, gm = sqrt(s->d.g[0] * s->d.g[0] + s->d.g[1] * s->d.g[1] +
+    double nu = s->d.nu, dt = HUGE_VAL, gm = sqrt(s->d.g[0] * s->d.g[0] + s->d.g[1] * s->d.g[1] +
                                     s->d.g[2] * s->d.g[2]);
     if (umax > 0) dt = fmin(dt, s->d.cfl * s->d.dx / umax);
-    if (s->d.nu > 0) dt = fmin(dt, 0.1 * s->h * s->h / s->d.nu);
+    if (s->nuv) { /* per-particle viscosity (a case may raise it) */
+        int i;
+        for (i = 0; i < s->n; i++) if (s->nuv[i] > nu) nu = s->nuv[i];
+    }
+    if (nu > 0) dt = fmin(dt, 0.1 * s->h * s->h / nu);
     if (gm > 0) dt = fmin(dt, 0.25 * sqrt(s->h / gm));
     if (s->d.dt_max > 0) dt = fmin(dt, s->d.dt_max);
     if (s->dt_ext > 0) dt = fmin(dt, s->dt_ext);
@@ -856,6 +860,30 @@ static inline int sph_isph_finish(sph_isph *s)
         s->dt = lim < HUGE_VAL ? lim : dt;
     }
     return SPH_OK;
+}
+
+/* Between sph_isph_begin and _finish: the velocity gradient of u^n on the
+ * current lists into s.G[i][3a + b] = du_a/dx_b [1/s] (mirror velocities
+ * filled first), e.g. for the shear strain rate of the species speed-up. */
+static inline int sph_isph_velocity_gradient(sph_isph *s)
+{
+    if (!s->begun) return SPH_ERR_ARG;
+    sph__isph_fill_mirror_u(s, s->u, s->t);
+    return sph_ops_velocity_gradient(&s->od, s->n, s->cells.nb_start, s->cells.nb,
+                                     (const double (*)[3])s->x, s->V, NULL,
+                                     (const double (*)[3])s->u, s->G);
+}
+
+/* For a caller that remapped its own index-based data (bond lists) after
+ * sph_isph_begin with s.new_of_old: starts the step's map afresh from the
+ * current rows, so that after sph_isph_finish s.new_of_old covers only
+ * the changes made by finish. */
+static inline void sph_isph_remap_reset(sph_isph *s)
+{
+    int i;
+    for (i = 0; i < s->n; i++) s->new_of_old[i] = i;
+    s->n_old = s->n;
+    s->remapped = 0;
 }
 
 /* One fractional step of s.dt: sph_isph_begin then sph_isph_finish. */

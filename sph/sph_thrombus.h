@@ -1,0 +1,401 @@
+/* sph_thrombus.h - the thrombus step: coagulation species, fluid-to-solid
+ * switch, spring network and wall anchors on top of the ISPH solver (thesis
+ * section 4.3.3, ACTIONS 1-11), and the thesis's two earlier approaches
+ * (4.3.1 viscosity increase, 4.3.2 aggregation springs) for comparison.
+ *
+ * Needs sph_isph.h (and what it needs), sph_species.h and sph_springs.h
+ * beside it (layer 4); libc and libm.
+ *
+ * Use:
+ *     sph_isph s;  ... sph_isph_init(&s, &d, n), positions, velocities ...
+ *     sph_thrombus_desc td = {0};
+ *     td.model = SPH_THROMBUS_SPRINGS;      // or _VISCOUS, _AGGREGATION
+ *     td.injured_region = 5;                // region tag of the injured wall
+ *     sph_thrombus th;
+ *     if (sph_thrombus_init(&th, &td, &s) != SPH_OK) ... th.msg
+ *     (th.c[i][SPH_TH] etc.: the species, set to td.sp's initial state)
+ *     while (s.t < t_end) {
+ *         int st = sph_thrombus_step(&th);   // one solver step and the rest
+ *         if (st != SPH_OK) { ... th.msg ... }
+ *         th.n_solid, th.occluded, th.lo / th.hi (the clot's extent)
+ *     }
+ *     sph_thrombus_free(&th);                // the solver is the caller's
+ *
+ * One step (the thesis's ACTIONS in a cyclic order that reuses one neighbour
+ * search; a solver step's own order is in sph_isph.h):
+ *   sph_isph_begin: open-port removals, mirrors, neighbour lists of x^n
+ *                   (ACTIONS 8-9 of the previous step); the network follows
+ *                   any removal (sph_springs_remap);
+ *   ACTION 10-11:   fluid particles with C_bp > C_bp* turn solid
+ *                   (sph_springs_switch), solids bond to solids within 2h,
+ *                   solids within dx/2 of a no-slip wall anchor to their
+ *                   foot point (found from their mirrors), bonds past l_max
+ *                   break;
+ *   ACTION 3:       spring forces per unit mass into s.fext, and the
+ *                   network's dt limit (this step's dt lowered to it);
+ *   ACTION 1-2:     mirror concentrations (zero flux; thrombin at C_w on
+ *                   the injured region), diffusion and sources (the stable
+ *                   exponential-midpoint integrator of sph_species.h), with
+ *                   the thrombin amplification of the shear rate if on;
+ *   sph_isph_finish: predictor with them (ACTION 4), PPE (5), corrector
+ *                   (6), move (7), inflow, shifting;
+ *   dt control:     s.dt_ext = min(spring limit, species diffusion limit).
+ * Solid particles stay in the PPE like any other (monolithic: no
+ * interface); only the springs make them solid.
+ *
+ * Earlier approaches (the species still run if desc.species, but nothing
+ * switches by species): a particle that comes within act_dist of the
+ * injured wall is activated for good; then SPH_THROMBUS_VISCOUS: its
+ * viscosity becomes visc_factor nu (thesis: 50 or 100);
+ * SPH_THROMBUS_AGGREGATION: activated particles within 2h of each other
+ * are joined by springs F = k_ag (l0 - d_ij) xhat_ij [N] (thesis eq. 4.15,
+ * k_ag = 0.005 N/m), and those within dx/2 of a wall anchor to it: the
+ * network of the final model with k = k_ag instead of k_e dx and distance
+ * instead of C_bp as the trigger. The thesis leaves l0_ag and the
+ * threshold open; its literal reading, every activated pair within 2h
+ * pulled to l0 = dx, was tried here: the lattice collapses on itself
+ * against the PPE and the run blows up within ~100 steps even at the 2e-6 s
+ * its spring limit allowed, so l0 is the distance at bonding (desc.rest)
+ * as in the final model.
+ *
+ * Units SI; masses m_i = rho V_i [kg] (in 2D a particle stands for a slab
+ * of depth dx: m_i = rho V_i dx, so that k_e dx and k_ag keep their 3D
+ * meaning); concentrations as sph_species.h.
+ * Memory: init allocates the species, flags, masses and work arrays for the
+ * solver's capacity and attaches the per-particle ones to the solver (they
+ * follow open-boundary removals and insertions); free releases them.
+ * Errors: status codes of the parts, with th.msg (the solver's s.msg is
+ * copied in when the solver failed).
+ *
+ * History: 2026-12 first version.
+ */
+#ifndef SPH_THROMBUS_H
+#define SPH_THROMBUS_H
+
+#ifndef SPH_ISPH_H
+#include "sph_isph.h"
+#endif
+#ifndef SPH_SPECIES_H
+#include "sph_species.h"
+#endif
+#ifndef SPH_SPRINGS_H
+#include "sph_springs.h"
+#endif
+#if !defined(SPH_ISPH_H) || !defined(SPH_SPECIES_H) || !defined(SPH_SPRINGS_H)
+#error "sph_thrombus.h needs sph_isph.h, sph_species.h and sph_springs.h"
+#endif
+
+enum {
+    SPH_THROMBUS_SPRINGS = 0,     /* final model (4.3.3) */
+    SPH_THROMBUS_VISCOUS = 1,     /* first approach (4.3.1) */
+    SPH_THROMBUS_AGGREGATION = 2, /* second approach (4.3.2) */
+    SPH_THROMBUS_NONE = 3         /* healthy run: species only */
+};
+
+/* E / k_e of the stress-free lattice bonded within 2h = 2.6 dx (h = 1.3 dx),
+ * from its elastic constants; tests/test_springs.c measures 27.7 +- 0.75
+ * on bonded cubes in tension. The thesis's 6.31 is for its own lattice. */
+#define SPH_THROMBUS_E_OVER_KE 28.08
+
+typedef struct sph_thrombus_desc {
+    int model;            /* SPH_THROMBUS_* (0: springs) */
+    const sph_species_params *sp; /* NULL: sph_species_params_default */
+    int species;          /* 0: species transported (default); -1: off (a
+                             springs case then switches only what the
+                             caller marks in th.solid) */
+    int injured_region;   /* wall region tag of the injury (< 0: none; 0 is
+                             a valid tag, so give -1 for none) */
+    double E;             /* [Pa] clot Young's modulus (0: 200, BFS 4.4) */
+    double E_over_ke;     /* [-] (0: SPH_THROMBUS_E_OVER_KE) */
+    int rest;             /* SPH_SPRINGS_REST_* (0: the distance at bonding) */
+    int no_spring_dt;     /* 1: leave the springs out of the dt control (the
+                             naive variant, to show it fail) */
+    double act_dist;      /* [m] activation distance to the injured wall,
+                             viscous / aggregation (0: dx) */
+    double visc_factor;   /* [-] viscous model (0: 100) */
+    double k_ag;          /* [N/m] aggregation (0: 0.005) */
+} sph_thrombus_desc;
+
+typedef struct sph_thrombus {
+    sph_thrombus_desc d;
+    sph_species_params sp;
+    sph_isph *s;              /* the solver (not owned) */
+    sph_springs net;
+    double (*c)[SPH_NSPECIES];/* [cap] species (fluid rows, then mirrors) */
+    unsigned char *solid;     /* [cap] 1: solid (springs) or activated */
+    double (*cw)[SPH_NSPECIES];/* [cap] work */
+    double *m, *amp, *cbp;    /* [cap] mass [kg], amplification, C_bp */
+    double (*foot)[3];        /* [cap] anchor foot points (NaN: none) */
+    double nu0;               /* [m^2/s] the fluid's viscosity */
+    sph_species_diffusion_desc dd;
+    /* Figures of the last step. */
+    int n_solid;              /* solid / activated particles */
+    double occluded;          /* [-] their volume over the fluid's */
+    double lo[3], hi[3];      /* [m] the solids' bounding box */
+    long n_bonds, n_anchors, broken; /* broken: total since init */
+    double dt_springs, dt_species;   /* [s] limits of the last step */
+    char msg[300];
+} sph_thrombus;
+
+static inline void sph_thrombus_free(sph_thrombus *th)
+{
+    sph_springs_free(&th->net);
+    free(th->c); free(th->solid); free(th->cw); free(th->m); free(th->amp);
+    free(th->cbp); free(th->foot);
+    memset(th, 0, sizeof *th);
+}
+
+static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d, sph_isph *s)
+{
+    sph_springs_desc sd;
+    double cin[SPH_NSPECIES];
+    unsigned char zero = 0;
+    size_t cap;
+    int i, a, st;
+    memset(th, 0, sizeof *th);
+    th->d = *d;
+    th->s = s;
+    if (d->sp) th->sp = *d->sp;
+    else sph_species_params_default(&th->sp);
+    if (!(th->d.E > 0)) th->d.E = 200.0;
+    if (!(th->d.E_over_ke > 0)) th->d.E_over_ke = SPH_THROMBUS_E_OVER_KE;
+    if (!(th->d.act_dist > 0)) th->d.act_dist = s->d.dx;
+    if (!(th->d.visc_factor > 0)) th->d.visc_factor = 100.0;
+    if (!(th->d.k_ag > 0)) th->d.k_ag = 0.005;
+    if (th->d.model < 0 || th->d.model > SPH_THROMBUS_NONE ||
+        (st = sph_species_params_check(&th->sp)) != SPH_OK) {
+        snprintf(th->msg, sizeof th->msg, "thrombus: bad desc (model %d) or species parameters",
+                 th->d.model);
+        return SPH_ERR_ARG;
+    }
+    th->nu0 = s->d.nu;
+    cap = (size_t)s->cap;
+    th->c = calloc(cap, sizeof *th->c); th->solid = calloc(cap, 1);
+    th->cw = calloc(cap, sizeof *th->cw); th->m = calloc(cap, sizeof *th->m);
+    th->amp = calloc(cap, sizeof *th->amp); th->cbp = calloc(cap, sizeof *th->cbp);
+    th->foot = malloc(cap * sizeof *th->foot);
+    if (!th->c || !th->solid || !th->cw || !th->m || !th->amp || !th->cbp || !th->foot) {
+        sph_thrombus_free(th);
+        return SPH_ERR_NOMEM;
+    }
+    for (i = 0; i < s->n; i++) sph_species_init(&th->sp, th->c[i]);
+    sph_species_inflow(&th->sp, cin);
+    if ((st = sph_isph_attach(s, th->c, sizeof *th->c, cin)) != SPH_OK ||
+        (st = sph_isph_attach(s, th->solid, 1, &zero)) != SPH_OK) {
+        snprintf(th->msg, sizeof th->msg, "thrombus: %s", s->msg);
+        sph_thrombus_free(th);
+        return st;
+    }
+    memset(&sd, 0, sizeof sd);
+    sd.dx = s->d.dx;
+    sd.h = s->h;
+    sd.k_e = th->d.model == SPH_THROMBUS_AGGREGATION ? th->d.k_ag / s->d.dx
+                                                     : th->d.E / th->d.E_over_ke;
+    sd.rest = th->d.rest;
+    /* dx/2 inclusive: a lattice fill puts its first layer at exactly dx/2 */
+    sd.anchor_dist = 0.5 * s->d.dx * (1 + 1e-9);
+    for (a = 0; a < 3; a++) sd.period[a] = s->od.period[a];
+    st = sph_springs_init(&th->net, &sd);
+    if (st != SPH_OK) {
+        snprintf(th->msg, sizeof th->msg, "thrombus: spring network: %s", sph_status_str(st));
+        sph_thrombus_free(th);
+        return st;
+    }
+    memset(&th->dd, 0, sizeof th->dd);
+    th->dd.h = s->h;
+    th->dd.dim = s->d.dim;
+    th->dd.eta2 = s->d.eta2 > 0 ? s->d.eta2 * s->h * s->h : 0.0;
+    for (a = 0; a < 3; a++) th->dd.period[a] = s->od.period[a];
+    th->dt_springs = th->dt_species = HUGE_VAL;
+    return SPH_OK;
+}
+
+/* Activation of the earlier approaches: a particle closer than act_dist to
+ * the injured wall (its mirror across that wall is at twice the distance). */
+static inline void sph__thrombus_activate(sph_thrombus *th)
+{
+    sph_isph *s = th->s;
+    int k;
+    if (th->d.injured_region < 0) return;
+    for (k = 0; k < s->nm; k++) {
+        const sph_mirror_wall *w = &s->sm.w[s->sm.wall[k]];
+        int i = s->msrc[k], a;
+        double r2 = 0;
+        if (w->region != th->d.injured_region) continue;
+        for (a = 0; a < 3; a++) r2 += (s->x[i][a] - s->x[s->n + k][a]) * (s->x[i][a] - s->x[s->n + k][a]);
+        if (r2 < 4.0 * th->d.act_dist * th->d.act_dist) th->solid[i] = 1;
+    }
+}
+
+/* Foot points of the solids on no-slip walls within the anchor distance:
+ * the mid point between a particle and its mirror (nearest wall kept). */
+static inline void sph__thrombus_feet(sph_thrombus *th)
+{
+    sph_isph *s = th->s;
+    int i, k, a;
+    double best;
+    for (i = 0; i < s->n; i++) th->foot[i][0] = th->foot[i][1] = th->foot[i][2] = NAN;
+    for (k = 0; k < s->nm; k++) {
+        const sph_mirror_wall *w = &s->sm.w[s->sm.wall[k]];
+        double r2 = 0, e[3];
+        i = s->msrc[k];
+        if (!th->solid[i] || w->cond != SPH_MESH_ADHERENCE) continue;
+        for (a = 0; a < 3; a++) { e[a] = s->x[i][a] - s->x[s->n + k][a]; r2 += e[a] * e[a]; }
+        best = HUGE_VAL;
+        if (th->foot[i][0] == th->foot[i][0])
+            for (best = 0, a = 0; a < 3; a++)
+                best += 4.0 * (s->x[i][a] - th->foot[i][a]) * (s->x[i][a] - th->foot[i][a]);
+        if (r2 < best)
+            for (a = 0; a < 3; a++) th->foot[i][a] = s->x[i][a] - 0.5 * e[a];
+    }
+}
+
+/* Lowers this step's dt to a limit found after sph_isph_begin chose it (new
+ * bonds, a higher amplification); a fixed dt above it is refused. */
+static inline int sph__thrombus_cap_dt(sph_thrombus *th, double lim, const char *what)
+{
+    sph_isph *s = th->s;
+    if (!(s->dt > lim)) return SPH_OK;
+    if (s->d.dt_fixed > 0) {
+        snprintf(th->msg, sizeof th->msg, "thrombus: fixed dt %g s above the %s limit %g s at "
+                 "step %ld", s->dt, what, lim, s->step);
+        return SPH_ERR_UNSTABLE;
+    }
+    s->dt = lim;
+    return SPH_OK;
+}
+
+/* Species: mirrors, amplification, diffusion and sources over dt. */
+static inline int sph__thrombus_species(sph_thrombus *th)
+{
+    sph_isph *s = th->s;
+    int i, k, st, bad = -1, n = s->n;
+    double amax = 1;
+    for (k = 0; k < s->nm; k++) {
+        int bc = s->sm.w[s->sm.wall[k]].region == th->d.injured_region && th->d.injured_region >= 0
+                     ? SPH_SPECIES_BC_INJURED : SPH_SPECIES_BC_ZERO_FLUX;
+        sph_species_mirror(&th->sp, bc, th->c[s->msrc[k]], th->c[n + k]);
+    }
+    for (i = 0; i < n + s->nm; i++) th->amp[i] = 1.0;
+    if (th->sp.amp_mode != SPH_SPECIES_AMP_NONE) {
+        st = sph_isph_velocity_gradient(s);
+        if (st != SPH_OK) return st;
+        for (i = 0; i < n; i++) {
+            th->amp[i] = sph_species_amplification(&th->sp, sph_species_ssr((const double (*)[3])s->G[i]));
+            if (th->amp[i] > amax) amax = th->amp[i];
+        }
+        for (k = 0; k < s->nm; k++) th->amp[n + k] = th->amp[s->msrc[k]];
+    }
+    th->dt_species = sph_species_diffusion_dt(&th->sp, &th->dd, amax);
+    st = sph__thrombus_cap_dt(th, th->dt_species, "species diffusion");
+    if (st != SPH_OK) return st;
+    st = sph_species_diffusion_step(&th->sp, &th->dd, n, (const double (*)[3])s->x, s->V,
+                                    th->amp, (const double (*)[SPH_NSPECIES])th->c,
+                                    s->cells.nb_start, s->cells.nb, s->dt, th->cw, &bad);
+    if (st == SPH_OK) st = sph_species_step_expmid_n(&th->sp, n, th->amp, s->dt, th->cw, &bad);
+    if (st != SPH_OK) {
+        snprintf(th->msg, sizeof th->msg, "thrombus: species at step %ld: %s (particle %d)",
+                 s->step, sph_status_str(st), bad);
+        return st;
+    }
+    memcpy(th->c, th->cw, (size_t)n * sizeof *th->c);
+    return SPH_OK;
+}
+
+/* Remaps the network after the solver's removals / insertions. */
+static inline int sph__thrombus_remap(sph_thrombus *th)
+{
+    int st;
+    if (!th->s->remapped) return SPH_OK;
+    st = sph_springs_remap(&th->net, th->s->n_old, th->s->new_of_old);
+    sph_isph_remap_reset(th->s);
+    return st;
+}
+
+static inline int sph_thrombus_step(sph_thrombus *th)
+{
+    sph_isph *s = th->s;
+    int i, a, st, n;
+    double rho = s->d.rho;
+    th->msg[0] = 0;
+    s->dt_ext = th->d.no_spring_dt ? th->dt_species : fmin(th->dt_species, th->dt_springs);
+    if (!(s->dt_ext < HUGE_VAL)) s->dt_ext = 0;
+    st = sph_isph_begin(s);
+    if (st == SPH_OK) st = sph__thrombus_remap(th);
+    if (st != SPH_OK) {
+        snprintf(th->msg, sizeof th->msg, "thrombus: %s", s->msg);
+        return st;
+    }
+    n = s->n;
+    for (i = 0; i < n; i++) th->m[i] = rho * s->V[i] * (s->d.dim == 2 ? s->d.dx : 1.0);
+    /* ACTIONS 10-11 (of the previous step's positions and species). */
+    if (th->d.model == SPH_THROMBUS_VISCOUS || th->d.model == SPH_THROMBUS_AGGREGATION)
+        sph__thrombus_activate(th);
+    if (th->d.model == SPH_THROMBUS_SPRINGS || th->d.model == SPH_THROMBUS_AGGREGATION) {
+        int64_t r;
+        for (i = 0; i < n; i++) th->cbp[i] = th->c[i][SPH_BP];
+        if (th->d.model == SPH_THROMBUS_SPRINGS && th->d.species >= 0 &&
+            sph_springs_switch(n, th->cbp, th->sp.c_bp_star, th->solid) < 0) {
+            snprintf(th->msg, sizeof th->msg, "thrombus: NaN C_bp at step %ld", s->step);
+            return SPH_ERR_NAN;
+        }
+        r = sph_springs_bond_new_solids(&th->net, n, (const double (*)[3])s->x, th->solid,
+                                        s->cells.nb_start, s->cells.nb);
+        if (r >= 0) {
+            sph__thrombus_feet(th);
+            r = sph_springs_anchor_new(&th->net, n, (const double (*)[3])s->x, th->solid,
+                                       (const double (*)[3])th->foot);
+        }
+        if (r >= 0) r = sph_springs_break(&th->net, n, (const double (*)[3])s->x);
+        if (r < 0) {
+            snprintf(th->msg, sizeof th->msg, "thrombus: spring network at step %ld: %s",
+                     s->step, sph_status_str((int)r));
+            return (int)r;
+        }
+        th->broken += (long)r;
+    }
+    /* ACTION 3 and the earlier models' terms. */
+    if (th->d.model == SPH_THROMBUS_SPRINGS || th->d.model == SPH_THROMBUS_AGGREGATION) {
+        st = sph_springs_force(&th->net, n, (const double (*)[3])s->x, th->m, 1, s->fext);
+        if (st == SPH_OK && !th->d.no_spring_dt)
+            st = sph_springs_dt_limit(&th->net, n, (const double (*)[3])s->x, th->m, &th->dt_springs);
+        if (st != SPH_OK) {
+            snprintf(th->msg, sizeof th->msg, "thrombus: spring forces at step %ld: %s", s->step,
+                     sph_status_str(st));
+            return st;
+        }
+    } else if (th->d.model == SPH_THROMBUS_VISCOUS) {
+        for (i = 0; i < n; i++) s->nuv[i] = th->solid[i] ? th->d.visc_factor * th->nu0 : th->nu0;
+    }
+    if (!th->d.no_spring_dt && (st = sph__thrombus_cap_dt(th, th->dt_springs, "spring")) != SPH_OK)
+        return st;
+    /* ACTIONS 1-2, over the dt the springs left. */
+    if (th->d.species >= 0) {
+        st = sph__thrombus_species(th);
+        if (st != SPH_OK) return st;
+    }
+    /* ACTIONS 4-7. */
+    st = sph_isph_finish(s);
+    if (st == SPH_OK) st = sph__thrombus_remap(th);
+    if (st != SPH_OK) {
+        snprintf(th->msg, sizeof th->msg, "thrombus: %s", s->msg);
+        return st;
+    }
+    /* Figures. */
+    th->n_solid = 0;
+    for (a = 0; a < 3; a++) { th->lo[a] = HUGE_VAL; th->hi[a] = -HUGE_VAL; }
+    for (i = 0; i < s->n; i++) {
+        if (!th->solid[i]) continue;
+        th->n_solid++;
+        for (a = 0; a < 3; a++) {
+            th->lo[a] = fmin(th->lo[a], s->x[i][a]);
+            th->hi[a] = fmax(th->hi[a], s->x[i][a]);
+        }
+    }
+    th->occluded = s->n ? (double)th->n_solid / s->n : 0.0;
+    th->n_bonds = (long)th->net.nbond;
+    th->n_anchors = (long)th->net.nanchor;
+    return SPH_OK;
+}
+
+#endif /* SPH_THROMBUS_H */
