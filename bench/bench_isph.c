@@ -13,11 +13,27 @@
  * Arguments: m=46 (m^3 particles, 97336), iters=40 CG iterations per timed
  * solve, reps=5 (median), jitter=0.05 [dx]. Threads: 1 and 2.
  * Bench name "ppe" in out/bench/results.csv.
+ *
+ * Then one whole step of sph_isph.h by phase (desc.clock = bench_now,
+ * s.phase_time), bench name "step": a 3D pipe of diameter 30 dx,
+ * periodic along its axis (sph_mesh_build_tube, facets about dx), about
+ * 1e5 particles on wall-conforming rings, started from the steady
+ * Hagen-Poiseuille profile (centreline 0.1 m/s, nu = 3.3e-6 m^2/s, blood;
+ * Re 90), h = 1.3 dx. Per thread count: warm-up steps, then per phase the
+ * median ms/step and its share of the whole step (baseline = the step);
+ * particle-steps/s (2 threads: against 1 thread); the in-step PPE per CG
+ * iteration against the lattice PPE rows above (same thread count); CG
+ * iterations and PPE time per solve with warm start (the solver's
+ * default) against cold start (psi zeroed before the step; warm and cold
+ * steps alternate); the mirror phase's escape check and generation alone.
+ * Arguments: nlayers=141 (pipe length in dx, 99687 particles), warm=3
+ * warm-up steps, steps=7 timed steps per variant, h_dx=1.3.
  */
 #include "bench/bench.h"
 #include "sph/sph_cells.h"
 #include "sph/sph_ops.h"
 #include "sph/sph_ppe.h"
+#include "sph/sph_isph.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -140,6 +156,156 @@ SPH_OMP(omp parallel for schedule(static))
     }
 }
 
+/* ---- one ISPH step by phase: 3D periodic pipe ---------------------------- */
+
+static const char *phase_name[SPH_ISPH_NPHASE] = {
+    "mirrors", "cells", "predictor", "ppe_setup", "ppe_solve", "corrector", "shift", "open"};
+
+/* Wall-conforming lattice (as tests/test_isph_pipe.c): layers at
+ * x = (i + 1/2) dx, rings r_k = R - (k + 1/2) dx of round(2 pi r_k / dx)
+ * particles, staggered. x = NULL: count only. */
+static int ring_lattice(double R, double dx, int nx, double (*x)[3])
+{
+    int nr = (int)floor(R / dx + 0.5), i, k, j, n = 0;
+    for (i = 0; i < nx; i++)
+        for (k = 0; k < nr; k++) {
+            double rk = fmax(R - (k + 0.5) * dx, 0.0);
+            int nk = (int)fmax(1, floor(2 * PI * rk / dx + 0.5));
+            for (j = 0; j < nk; j++, n++) {
+                double th = 2 * PI * (j + 0.5 * (k % 2)) / nk;
+                if (!x) continue;
+                x[n][0] = (i + 0.5) * dx; x[n][1] = rk * cos(th); x[n][2] = rk * sin(th);
+            }
+        }
+    return n;
+}
+
+typedef struct {
+    double ph[SPH_ISPH_NPHASE], step, iters, solve, iter_time; /* medians */
+    double nm, nb; /* mirrors, neighbours per particle (last step) */
+} step_times;
+
+/* Runs 2 x `steps` steps of s, warm (the solver's default) and cold
+ * (psi of the fluid zeroed before the step) in turn, so that a change of
+ * the machine's load hits both alike; medians of each into w and c. */
+static int time_steps(sph_isph *s, int steps, step_times *w, step_times *c)
+{
+    enum { NS = SPH_ISPH_NPHASE + 4 };
+    double smp[2][NS][32];
+    int k, p, i, v;
+    if (steps > 32) steps = 32;
+    for (k = 0; k < 2 * steps; k++) {
+        double before[SPH_ISPH_NPHASE], t0, *q;
+        int st, cold = k % 2, j = k / 2;
+        memcpy(before, s->phase_time, sizeof before);
+        if (cold) for (i = 0; i < s->n; i++) s->psi[i] = 0;
+        t0 = bench_now();
+        st = sph_isph_step(s);
+        smp[cold][SPH_ISPH_NPHASE][j] = bench_now() - t0;
+        if (st != SPH_OK) { fprintf(stderr, "step: %s: %s\n", sph_status_str(st), s->msg); return st; }
+        for (p = 0; p < SPH_ISPH_NPHASE; p++) smp[cold][p][j] = s->phase_time[p] - before[p];
+        q = &smp[cold][SPH_ISPH_PH_PPE_SOLVE][j];
+        smp[cold][SPH_ISPH_NPHASE + 1][j] = s->ppe_iter;
+        smp[cold][SPH_ISPH_NPHASE + 2][j] = *q;
+        smp[cold][SPH_ISPH_NPHASE + 3][j] = *q / (s->ppe_iter > 0 ? s->ppe_iter : 1);
+    }
+    for (v = 0; v < 2; v++) {
+        step_times *r = v ? c : w;
+        for (p = 0; p < SPH_ISPH_NPHASE; p++) r->ph[p] = bench_median(smp[v][p], steps);
+        r->step = bench_median(smp[v][SPH_ISPH_NPHASE], steps);
+        r->iters = bench_median(smp[v][SPH_ISPH_NPHASE + 1], steps);
+        r->solve = bench_median(smp[v][SPH_ISPH_NPHASE + 2], steps);
+        r->iter_time = bench_median(smp[v][SPH_ISPH_NPHASE + 3], steps);
+        r->nm = s->nm;
+        r->nb = (double)s->cells.nb_start[s->n] / s->n;
+    }
+    return SPH_OK;
+}
+
+/* The step bench for thread counts 1 and 2; lattice[t] = the PPE rows'
+ * particle-CG-iter/s on t threads (baseline of the in-step PPE). */
+static int step_bench(int argc, char **argv, const double lattice[3])
+{
+    int nx = (int)bench_arg_l(argc, argv, "nlayers", 141);
+    int warm = (int)bench_arg_l(argc, argv, "warm", 3);
+    int steps = (int)bench_arg_l(argc, argv, "steps", 7);
+    double hdx = bench_arg_d(argc, argv, "h_dx", 1.3);
+    double dx = 1e-4, D = 30 * dx, R = 0.5 * D, nu = 3.3e-6, U = 0.1, g = 4 * nu * U / (R * R);
+    double rate1 = 0;
+    int n = ring_lattice(R, dx, nx, NULL), t, i, k, st;
+    sph_mesh tube;
+    char cas[64];
+    if (nx < 6 || steps < 1) return SPH_ERR_ARG;
+    if ((st = sph_mesh_build_tube(nx * dx, D, dx, &tube)) != SPH_OK) return st;
+    for (t = 1; t <= 2; t++) {
+        sph_isph_desc d;
+        sph_isph s;
+        step_times w, c;
+        bench_set_threads(t);
+        memset(&d, 0, sizeof d);
+        d.dim = 3; d.dx = dx; d.h_dx = hdx; d.nu = nu; d.g[0] = g;
+        d.lo[0] = 0; d.hi[0] = nx * dx; d.periodic[0] = 1;
+        d.mesh = &tube; d.mirror_cap = n; d.clock = bench_now;
+        if ((st = sph_isph_init(&s, &d, n)) != SPH_OK) {
+            fprintf(stderr, "step: %s: %s\n", sph_status_str(st), s.msg);
+            sph_mesh_free(&tube);
+            return st;
+        }
+        ring_lattice(R, dx, nx, s.x);
+        for (i = 0; i < n; i++)
+            s.u[i][0] = U * (1 - (s.x[i][1] * s.x[i][1] + s.x[i][2] * s.x[i][2]) / (R * R));
+        for (k = 0, st = SPH_OK; k < warm && st == SPH_OK; k++) st = sph_isph_step(&s);
+        if (st != SPH_OK) fprintf(stderr, "step: %s: %s\n", sph_status_str(st), s.msg);
+        if (st == SPH_OK) st = time_steps(&s, steps, &w, &c);
+        if (st != SPH_OK) {
+            sph_isph_free(&s);
+            sph_mesh_free(&tube);
+            return st;
+        }
+        if (t == 1) {
+            printf("ISPH step, 3D pipe D = 30 dx periodic in x, %d layers, %d triangles, n = %d, "
+                   "%.0f mirrors, h = %.2f dx, %.1f neighbours per particle, medians of %d warm + %d "
+                   "cold steps after %d\n", nx, tube.nt, n, w.nm, hdx, w.nb, steps, steps, warm);
+            bench_header();
+        }
+        for (k = 0; k < SPH_ISPH_NPHASE; k++) {
+            snprintf(cas, sizeof cas, "pipe phase %s", phase_name[k]);
+            bench_row("step", cas, n, t, "time per step", w.ph[k] * 1e3, "ms", w.step * 1e3);
+        }
+        bench_row("step", "pipe whole step", n, t, "time per step", w.step * 1e3, "ms", 0);
+        bench_row("step", "pipe whole step", n, t, "particle-steps/s", n / w.step, "1/s",
+                  t > 1 ? rate1 : 0);
+        if (t == 1) rate1 = n / w.step;
+        bench_row("step", "pipe ppe vs lattice ppe", n, t, "particle-CG-iter/s", n / w.iter_time,
+                  "1/s", lattice[t]);
+        bench_row("step", "pipe ppe", n, t, "time per iteration", w.iter_time * 1e3, "ms", 0);
+        bench_row("step", "pipe ppe cold start", n, t, "CG iterations", c.iters, "-", 0);
+        bench_row("step", "pipe ppe warm start", n, t, "CG iterations", w.iters, "-", c.iters);
+        bench_row("step", "pipe ppe cold start", n, t, "time per solve", c.solve * 1e3, "ms", 0);
+        bench_row("step", "pipe ppe warm start", n, t, "time per solve", w.solve * 1e3, "ms",
+                  c.solve * 1e3);
+        {   /* the mirror phase's two parts (called twice per step), on the last positions */
+            double esc[5], gen[5], t0;
+            sph_mirror_error me;
+            for (k = 0; k < 5; k++) {
+                t0 = bench_now();
+                sph_mirror_escaped_open(&s.sm, n, (const double (*)[3])s.x, &me);
+                esc[k] = bench_now() - t0;
+                t0 = bench_now();
+                sph_mirror_generate(&s.sm, n, s.x, s.cap, &me);
+                gen[k] = bench_now() - t0;
+            }
+            bench_row("step", "pipe mirrors: escape check", n, t, "time per call",
+                      bench_median(esc, 5) * 1e3, "ms", w.ph[SPH_ISPH_PH_MIRRORS] * 1e3);
+            bench_row("step", "pipe mirrors: generate", n, t, "time per call",
+                      bench_median(gen, 5) * 1e3, "ms", w.ph[SPH_ISPH_PH_MIRRORS] * 1e3);
+        }
+        sph_isph_free(&s);
+    }
+    sph_mesh_free(&tube);
+    return SPH_OK;
+}
+
 int main(int argc, char **argv)
 {
     int m = (int)bench_arg_l(argc, argv, "m", 46);
@@ -163,6 +329,7 @@ int main(int argc, char **argv)
     sph_ppe_result res;
     sys s;
     char cas[64];
+    double lattice[3] = {0, 0, 0}; /* particle-CG-iter/s on 1, 2 threads */
     if (reps > 64) reps = 64;
     for (i = 0; i < n; i++) {
         int r = i;
@@ -286,6 +453,7 @@ int main(int argc, char **argv)
             samples[rep] = bench_now() - t0;
         }
         t_setup = bench_median(samples, reps);
+        lattice[t] = n / t_mf;
         bench_row("ppe", "cg matrix-free (header)", n, t, "particle-CG-iter/s", n / t_mf, "1/s", n / t_csr);
         bench_row("ppe", "cg assembled CSR", n, t, "particle-CG-iter/s", n / t_csr, "1/s", 0);
         bench_row("ppe", "cg recompute per pair", n, t, "particle-CG-iter/s", n / t_rc, "1/s", 0);
@@ -335,5 +503,5 @@ int main(int argc, char **argv)
     sph_cells_free(&c);
     free(x); free(V); free(rhs); free(psi); free(f); free(w1); free(w2); free(w3); free(w4);
     free(s.row_ptr); free(s.col); free(s.val);
-    return 0;
+    return step_bench(argc, argv, lattice) == SPH_OK ? 0 : 1;
 }
