@@ -51,9 +51,9 @@ bench: $(BENCHES:%=$(B)/bench/%) out/bin/poiseuille out/bin/taylor_green
 	@echo "== speed against accuracy"; sh bench/speed_accuracy.sh
 	@sh bench/charts.sh
 
-run: out/bin/taylor_green
-	@echo "make run: 2D Taylor-Green vortex, Re 100, 50 x 50 particles, to t = 1 s (out/taylor_green/)"
-	out/bin/taylor_green
+run: out/bin/pipe_tracer
+	@echo "make run: pipe tracer (thesis 4.1.1), species through a 7.5 -> 10 mm pipe expansion, dx 0.5 mm, to t = 0.4 s (out/pipe_tracer/)"
+	out/bin/pipe_tracer
 
 examples: $(EXAMPLES:%=out/bin/%)
 
