@@ -219,6 +219,10 @@ typedef struct sph_isph {
                              (set between sph_isph_begin and _finish) */
     double dt_ext;        /* [s] the caller's extra dt limit (springs,
                              species diffusion; 0: none) */
+    const unsigned char *no_shift; /* caller's [n_max] flags (attached, so
+                             they follow the particles): 1 = never shifted
+                             (solid particles: shifting would move material
+                             points of the spring network); NULL: none */
     double buf;           /* [m] inlet buffer depth (desc.open_buffer) */
     void *att[SPH_ISPH_MAX_ATTACH];
     size_t att_elem[SPH_ISPH_MAX_ATTACH];
@@ -640,6 +644,7 @@ static inline void sph__isph_shift_vectors(sph_isph *s, double dt, double umax)
             for (a = 0; a < 3; a++) s->dr[i][a] = -s->d.shift_coef * h * ui * dt * acc[a];
         }
         if (dim == 2) s->dr[i][2] = 0;
+        if (s->no_shift && s->no_shift[i]) s->dr[i][0] = s->dr[i][1] = s->dr[i][2] = 0;
         len = sqrt(s->dr[i][0] * s->dr[i][0] + s->dr[i][1] * s->dr[i][1] + s->dr[i][2] * s->dr[i][2]);
         if (len > cap) for (a = 0; a < 3; a++) s->dr[i][a] *= cap / len;
     }

@@ -114,6 +114,10 @@ typedef struct sph_thrombus_desc {
                              viscous / aggregation (0: dx) */
     double visc_factor;   /* [-] viscous model (0: 100) */
     double k_ag;          /* [N/m] aggregation (0: 0.005) */
+    double amp_dist;      /* [m] > 0: the thrombin amplification of the
+                             species parameters acts only within this
+                             distance of the injured wall (at most 2h, the
+                             mirrors' reach); 0: wherever its rule says */
 } sph_thrombus_desc;
 
 typedef struct sph_thrombus {
@@ -139,6 +143,7 @@ typedef struct sph_thrombus {
 
 static inline void sph_thrombus_free(sph_thrombus *th)
 {
+    if (th->s && th->s->no_shift == th->solid) th->s->no_shift = NULL;
     sph_springs_free(&th->net);
     free(th->c); free(th->solid); free(th->cw); free(th->m); free(th->amp);
     free(th->cbp); free(th->foot);
@@ -186,6 +191,13 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
         sph_thrombus_free(th);
         return st;
     }
+    /* Solid particles are not shifted: their positions are the network's
+     * material points (a shifted solid particle stretches its bonds and,
+     * through the velocity correction u += (grad u) dr across the steep
+     * gradients at the clot's edge, was seen to run away at 8 m/s in
+     * examples/injury_pipe.c). */
+    if (th->d.model == SPH_THROMBUS_SPRINGS || th->d.model == SPH_THROMBUS_AGGREGATION)
+        s->no_shift = th->solid;
     memset(&sd, 0, sizeof sd);
     sd.dx = s->d.dx;
     sd.h = s->h;
@@ -283,6 +295,21 @@ static inline int sph__thrombus_species(sph_thrombus *th)
         for (i = 0; i < n; i++) {
             th->amp[i] = sph_species_amplification(&th->sp, sph_species_ssr((const double (*)[3])s->G[i]));
             if (th->amp[i] > amax) amax = th->amp[i];
+        }
+        if (th->d.amp_dist > 0) { /* keep it only next to the injury */
+            double r2max = 4.0 * th->d.amp_dist * th->d.amp_dist;
+            for (i = 0; i < n; i++) th->cbp[i] = 0; /* work: 1 = near the injury */
+            for (k = 0; k < s->nm; k++) {
+                int a, j = s->msrc[k];
+                double r2 = 0;
+                if (s->sm.w[s->sm.wall[k]].region != th->d.injured_region) continue;
+                for (a = 0; a < 3; a++) r2 += (s->x[j][a] - s->x[n + k][a]) * (s->x[j][a] - s->x[n + k][a]);
+                if (r2 < r2max) th->cbp[j] = 1;
+            }
+            for (i = 0, amax = 1; i < n; i++) {
+                if (th->cbp[i] == 0) th->amp[i] = 1.0;
+                if (th->amp[i] > amax) amax = th->amp[i];
+            }
         }
         for (k = 0; k < s->nm; k++) th->amp[n + k] = th->amp[s->msrc[k]];
     }
