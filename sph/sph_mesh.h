@@ -1840,6 +1840,42 @@ static inline int sph_mesh_build_tube(double l, double d, double h, sph_mesh *m)
     return st;
 }
 
+/* Particles of a tube along x, 0 <= x <= l [m], diameter d [m], axis
+ * y = z = 0, conforming to its wall: layers at x = (i + 1/2) dx, in each
+ * rings of radius r_k = d/2 - (k + 1/2) dx with round(2 pi r_k / dx)
+ * particles (at least 1), every other ring rotated by half a step. Each
+ * stands for about dx^3; the outer ring lies dx/2 from the wall as a
+ * lattice's first layer does at a flat wall (a Cartesian lattice cut by a
+ * cylinder leaves gaps up to 3dx/2 there). l is rounded to whole layers.
+ * *x is malloc'd (n rows), the caller frees it. */
+static inline int sph_mesh_fill_tube(double l, double d, double dx, int *n, double (**x)[3])
+{
+    int nl, nr, i, k, j, cnt = 0, pass;
+    *n = 0; *x = NULL;
+    if (!(l > 0) || !(d > 0) || !(dx > 0) || l / dx > 1e7 || d / dx > 1e5) return SPH_ERR_ARG;
+    nl = (int)floor(l / dx + 0.5);
+    nr = (int)floor(0.5 * d / dx + 0.5);
+    if (nl < 1 || nr < 1) return SPH_ERR_ARG;
+    for (pass = 0; pass < 2; pass++) {
+        cnt = 0;
+        for (i = 0; i < nl; i++)
+            for (k = 0; k < nr; k++) {
+                double rk = fmax(0.5 * d - (k + 0.5) * dx, 0.0);
+                int nk = (int)fmax(1.0, floor(2 * SPH_MESH_PI * rk / dx + 0.5));
+                for (j = 0; j < nk; j++, cnt++) {
+                    double th = 2 * SPH_MESH_PI * (j + 0.5 * (k % 2)) / nk;
+                    if (!pass) continue;
+                    (*x)[cnt][0] = (i + 0.5) * dx;
+                    (*x)[cnt][1] = rk * cos(th);
+                    (*x)[cnt][2] = rk * sin(th);
+                }
+            }
+        if (!pass && !(*x = malloc((size_t)cnt * sizeof **x))) return SPH_ERR_NOMEM;
+    }
+    *n = cnt;
+    return SPH_OK;
+}
+
 /* Sphere of radius r [m] about c [m]: the icosahedron, each face split into
  * k^2 triangles (k from the target edge h), projected onto the sphere.
  * Adherence, region WALL. m must be empty; on failure it is freed. */
