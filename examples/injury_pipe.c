@@ -20,7 +20,9 @@
  * nu = 3.3e-6 m^2/s, rho = 1060, t_end = 0.4 s. Output in out/injury_pipe/:
  * frames (.vtu + .pvd: velocity, psi, solid, thrombin, bp) with walls.vtu,
  * history.csv (t, solids, occluded fraction, bonds, anchors, near-patch
- * velocity over the healthy flow's there) and a summary line.
+ * velocity over the healthy flow's there), slice_<model>.csv (the mid
+ * plane |z| < dx/2 at the end: x, y, u, solid; examples/injury_pipe_plot.sh
+ * charts them) and a summary line.
  */
 #include "sph/sph_case.h"
 #include "sph/sph_thrombus.h"
@@ -156,6 +158,14 @@ int main(int argc, char **argv)
         sph_case_progress(&cs, s.step, s.t, s.dt, t_end, s.ppe_iter);
     }
     fclose(csv);
+    snprintf(name, sizeof name, "slice_%s.csv", mname[model]); /* mid plane at the end */
+    if ((csv = fopen(sph_case_path(&cs, name, path, sizeof path), "w"))) {
+        fprintf(csv, "x,y,u,solid\n");
+        for (i = 0; i < s.n; i++)
+            if (fabs(s.x[i][2]) < 0.5 * dx)
+                fprintf(csv, "%.6g,%.6g,%.6g,%d\n", s.x[i][0], s.x[i][1], s.u[i][0], th.solid[i]);
+        fclose(csv);
+    }
     printf("injury_pipe: model %s, dx %.3g m, %d particles, t %.3g s: %d solid (%.2f %%), %ld bonds, "
            "%ld anchors; near-patch velocity / healthy %.3f; wall time %.1f s (%s)\n", mname[model],
            dx, s.n, s.t, th.n_solid, 100 * th.occluded, th.n_bonds, th.n_anchors,

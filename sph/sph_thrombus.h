@@ -143,7 +143,6 @@ typedef struct sph_thrombus {
 
 static inline void sph_thrombus_free(sph_thrombus *th)
 {
-    if (th->s && th->s->no_shift == th->solid) th->s->no_shift = NULL;
     sph_springs_free(&th->net);
     free(th->c); free(th->solid); free(th->cw); free(th->m); free(th->amp);
     free(th->cbp); free(th->foot);
@@ -191,13 +190,12 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
         sph_thrombus_free(th);
         return st;
     }
-    /* Solid particles are not shifted: their positions are the network's
-     * material points (a shifted solid particle stretches its bonds and,
-     * through the velocity correction u += (grad u) dr across the steep
-     * gradients at the clot's edge, was seen to run away at 8 m/s in
-     * examples/injury_pipe.c). */
-    if (th->d.model == SPH_THROMBUS_SPRINGS || th->d.model == SPH_THROMBUS_AGGREGATION)
-        s->no_shift = th->solid;
+    /* Solid particles are shifted like the others. Exempting them
+     * (s.no_shift = th->solid) was tried in examples/injury_pipe.c at
+     * dx = 2.5 mm: the aggregation run then failed at t = 0.14 s (a
+     * runaway of fluid particles beside the unshifted clot) instead of
+     * holding to 0.4 s, and the thrombus run failed at 0.18 s instead of
+     * 0.24 s. */
     memset(&sd, 0, sizeof sd);
     sd.dx = s->d.dx;
     sd.h = s->h;
