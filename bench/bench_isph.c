@@ -161,25 +161,6 @@ SPH_OMP(omp parallel for schedule(static))
 static const char *phase_name[SPH_ISPH_NPHASE] = {
     "mirrors", "cells", "predictor", "ppe_setup", "ppe_solve", "corrector", "shift", "open"};
 
-/* Wall-conforming lattice (as tests/test_isph_pipe.c): layers at
- * x = (i + 1/2) dx, rings r_k = R - (k + 1/2) dx of round(2 pi r_k / dx)
- * particles, staggered. x = NULL: count only. */
-static int ring_lattice(double R, double dx, int nx, double (*x)[3])
-{
-    int nr = (int)floor(R / dx + 0.5), i, k, j, n = 0;
-    for (i = 0; i < nx; i++)
-        for (k = 0; k < nr; k++) {
-            double rk = fmax(R - (k + 0.5) * dx, 0.0);
-            int nk = (int)fmax(1, floor(2 * PI * rk / dx + 0.5));
-            for (j = 0; j < nk; j++, n++) {
-                double th = 2 * PI * (j + 0.5 * (k % 2)) / nk;
-                if (!x) continue;
-                x[n][0] = (i + 0.5) * dx; x[n][1] = rk * cos(th); x[n][2] = rk * sin(th);
-            }
-        }
-    return n;
-}
-
 typedef struct {
     double ph[SPH_ISPH_NPHASE], step, iters, solve, iter_time; /* medians */
     double nm, nb; /* mirrors, neighbours per particle (last step) */
@@ -231,12 +212,14 @@ static int step_bench(int argc, char **argv, const double lattice[3])
     int steps = (int)bench_arg_l(argc, argv, "steps", 7);
     double hdx = bench_arg_d(argc, argv, "h_dx", 1.3);
     double dx = 1e-4, D = 30 * dx, R = 0.5 * D, nu = 3.3e-6, U = 0.1, g = 4 * nu * U / (R * R);
-    double rate1 = 0;
-    int n = ring_lattice(R, dx, nx, NULL), t, i, k, st;
+    double rate1 = 0, (*x0)[3] = NULL;
+    int n, t, i, k, st;
     sph_mesh tube;
     char cas[64];
     if (nx < 6 || steps < 1) return SPH_ERR_ARG;
-    if ((st = sph_mesh_build_tube(nx * dx, D, dx, &tube)) != SPH_OK) return st;
+    /* wall-conforming rings, layer by layer */
+    if ((st = sph_mesh_fill_tube(nx * dx, D, dx, &n, &x0)) != SPH_OK) return st;
+    if ((st = sph_mesh_build_tube(nx * dx, D, dx, &tube)) != SPH_OK) { free(x0); return st; }
     for (t = 1; t <= 2; t++) {
         sph_isph_desc d;
         sph_isph s;
@@ -249,9 +232,10 @@ static int step_bench(int argc, char **argv, const double lattice[3])
         if ((st = sph_isph_init(&s, &d, n)) != SPH_OK) {
             fprintf(stderr, "step: %s: %s\n", sph_status_str(st), s.msg);
             sph_mesh_free(&tube);
+            free(x0);
             return st;
         }
-        ring_lattice(R, dx, nx, s.x);
+        memcpy(s.x, x0, (size_t)n * sizeof *x0);
         for (i = 0; i < n; i++)
             s.u[i][0] = U * (1 - (s.x[i][1] * s.x[i][1] + s.x[i][2] * s.x[i][2]) / (R * R));
         for (k = 0, st = SPH_OK; k < warm && st == SPH_OK; k++) st = sph_isph_step(&s);
@@ -260,6 +244,7 @@ static int step_bench(int argc, char **argv, const double lattice[3])
         if (st != SPH_OK) {
             sph_isph_free(&s);
             sph_mesh_free(&tube);
+            free(x0);
             return st;
         }
         if (t == 1) {
@@ -303,6 +288,7 @@ static int step_bench(int argc, char **argv, const double lattice[3])
         sph_isph_free(&s);
     }
     sph_mesh_free(&tube);
+    free(x0);
     return SPH_OK;
 }
 

@@ -52,7 +52,7 @@ static double exact(const flow *f, double y, double t, int q)
  * at x = (i + 1/2) dx, rings r_k = R - (k + 1/2) dx of round(2 pi r_k / dx)
  * particles, staggered (about dx^3 each; a Cartesian lattice leaves gaps
  * up to 3dx/2 at a curved wall, see tests/test_isph_pipe.c). x = NULL:
- * count only. */
+ * count only. Not sph_mesh_fill_tube: its round(H / 2dx) drops the axis ring for some odd ny. */
 static int fill(int dim, int nx, int ny, double dx, double (*x)[3])
 {
     int a, j, n = 0, nr = dim == 2 ? ny : (ny + 1) / 2;

@@ -15,12 +15,13 @@
  * at tau = 1, Q = 0.997 Q_HP.
  * Flow rate from the particles: mean axial velocity times the exact area
  * pi R^2. Each particle stands for an equal share of the volume
- * (incompressible; the ring lattice below has about dx^3 per particle and
- * shifting keeps it uniform), so the mean is the area average of u; taking
- * pi R^2 L / N per particle rather than dx^3 keeps the lattice's volume
- * mismatch (0.7% here) out of Q. The same estimate of the analytic u at
- * the particles' positions is printed beside it: its gap to Q(t) (0.2%
- * here) is the error of the measure itself, not of the solver.
+ * (incompressible; sph_mesh_fill_tube's rings have about dx^3 per
+ * particle and shifting keeps it uniform), so the mean is the area
+ * average of u; taking pi R^2 L / N per particle rather than dx^3 keeps
+ * the lattice's volume mismatch (0.7% here) out of Q. The same estimate
+ * of the analytic u at the particles' positions is printed beside it:
+ * its gap to Q(t) (0.2% here) is the error of the measure itself, not of
+ * the solver.
  */
 #define _XOPEN_SOURCE 600 /* j0, j1 (POSIX XSI, in libm) */
 #include "sph/sph_isph.h"
@@ -60,34 +61,6 @@ static double q_exact(double t)
     return q * SPH_KERNEL_PI * G * pow(R, 4) / (8 * NU);
 }
 
-/* Wall-conforming lattice (as tests/test_mirror_wall.c): layers at
- * x = (i + 1/2) dx, rings at r_k = R - (k + 1/2) dx with round(2 pi r_k / dx)
- * particles (at least 1: a centre particle when R / dx is odd), staggered
- * by half a step from ring to ring: about dx^3 per particle, the first
- * layer dx/2 from the wall. Returns the count; *out is malloc'd (NULL on
- * failure). */
-static int ring_lattice(double R, double dx, int nx, double (**out)[3])
-{
-    int nr = (int)floor(R / dx + 0.5), i, k, j, n = 0, cap = 0;
-    double (*x)[3];
-    for (k = 0; k < nr; k++) cap += (int)floor(2 * SPH_KERNEL_PI * (R - (k + 0.5) * dx) / dx + 0.5) + 1;
-    x = malloc((size_t)(cap * nx) * sizeof *x);
-    *out = x;
-    if (!x) return 0;
-    for (i = 0; i < nx; i++)
-        for (k = 0; k < nr; k++) {
-            double rk = fmax(R - (k + 0.5) * dx, 0.0);
-            int nk = (int)floor(2 * SPH_KERNEL_PI * rk / dx + 0.5);
-            if (nk < 1) nk = 1;
-            for (j = 0; j < nk; j++) {
-                double th = 2 * SPH_KERNEL_PI * (j + 0.5 * (k % 2)) / nk;
-                x[n][0] = (i + 0.5) * dx; x[n][1] = rk * cos(th); x[n][2] = rk * sin(th);
-                n++;
-            }
-        }
-    return n;
-}
-
 typedef struct {
     int st, n, steps;
     double q, qa, qs; /* [m^3/s] particles, analytic Q(t), analytic sampled at the particles */
@@ -123,10 +96,10 @@ static pipe run(double tau_end, int steady, int cart, int escape)
         CHECK_EQ_INT(sph_mesh_build_pipe(L, D, dx, &capped), SPH_OK);
         CHECK_EQ_INT(sph_mesh_fill(&capped, &fd, &n, &x), SPH_OK);
         sph_mesh_free(&capped);
-    } else {
-        n = ring_lattice(R, dx, NX, &x);
+        r.st = x ? SPH_OK : SPH_ERR_NOMEM;
+    } else { /* wall-conforming rings, about dx^3 each, first layer dx/2 from the wall */
+        r.st = sph_mesh_fill_tube(L, D, dx, &n, &x);
     }
-    r.st = x ? SPH_OK : SPH_ERR_NOMEM;
     memset(&d, 0, sizeof d);
     d.dim = 3; d.dx = dx; d.nu = NU; d.g[0] = G; d.h_dx = HDX;
     d.lo[0] = 0; d.hi[0] = L; d.periodic[0] = 1; d.mesh = &tube;

@@ -158,34 +158,10 @@ static void test_box(void)
 
 /* ---- 3D pipe ------------------------------------------------------------ */
 
-/* A wall-conforming lattice for the pipe: layers at x = (i + 1/2) dx, rings
- * at r_k = R - (k + 1/2) dx with round(2 pi r_k / dx) particles each
- * (staggered by half a step from ring to ring): about dx^3 per particle,
- * first layer dx/2 from the wall, as the shifting of a running solver
- * leaves it. sph_mesh_fill's Cartesian lattice instead leaves gaps of
- * dx/2 to 3dx/2 next to a curved wall. */
-static int ring_lattice(double R, double len, double (**out)[3])
-{
-    int nx = (int)floor(len / DX + 1e-9), nr = (int)floor(R / DX + 1e-9), i, k, j, n = 0, cap = 0;
-    double (*x)[3] = NULL;
-    for (k = 0; k < nr; k++) cap += (int)floor(2 * 3.141592653589793 * (R - (k + 0.5) * DX) / DX + 0.5) + 1;
-    cap *= nx;
-    x = malloc((size_t)cap * sizeof *x);
-    for (i = 0; i < nx; i++)
-        for (k = 0; k < nr; k++) {
-            double r = R - (k + 0.5) * DX;
-            int nk = (int)floor(2 * 3.141592653589793 * r / DX + 0.5);
-            if (nk < 1) nk = 1;
-            for (j = 0; j < nk; j++) {
-                double th = 2 * 3.141592653589793 * (j + 0.5 * (k % 2)) / nk;
-                x[n][0] = (i + 0.5) * DX; x[n][1] = r * cos(th); x[n][2] = r * sin(th);
-                n++;
-            }
-        }
-    *out = x;
-    return n;
-}
-
+/* conforming: the wall-conforming ring lattice of sph_mesh_fill_tube (about
+ * dx^3 per particle, first layer dx/2 from the wall, as the shifting of a
+ * running solver leaves it); else sph_mesh_fill's Cartesian lattice, which
+ * leaves gaps of dx/2 to 3dx/2 next to a curved wall. */
 static void pipe_case(int conforming, cat *c)
 {
     double R = 8 * DX, len = 14 * DX, range = 2 * HDX * DX;
@@ -196,7 +172,7 @@ static void pipe_case(int conforming, cat *c)
     int nf, i;
     CHECK_EQ_INT(sph_mesh_build_pipe(len, 2 * R, DX, &m), SPH_OK);
     fd.dx = DX;
-    if (conforming) nf = ring_lattice(R, len, &xf);
+    if (conforming) CHECK_EQ_INT(sph_mesh_fill_tube(len, 2 * R, DX, &nf, &xf), SPH_OK);
     else CHECK_EQ_INT(sph_mesh_fill(&m, &fd, &nf, &xf), SPH_OK);
     if (make_set(&s, 3, &m, NULL, xf, nf)) return;
     for (i = 0; i < nf; i++) {
@@ -416,7 +392,8 @@ static void test_noslip(void)
         CHECK_EQ_INT(sph_mesh_build_pipe(len, 2 * R, DX, &m), SPH_OK);
         for (t = 0; t < m.nt; t++)
             if (m.cond[t] == SPH_MESH_ADHERENCE) memcpy(m.val[t], uw, sizeof uw);
-        nf = ring_lattice(R, len, &xf); /* wall-conforming: see ring_lattice */
+        /* wall-conforming rings: see pipe_case */
+        CHECK_EQ_INT(sph_mesh_fill_tube(len, 2 * R, DX, &nf, &xf), SPH_OK);
         if (make_set(&s, 3, &m, NULL, xf, nf)) return;
         u = malloc((size_t)(nf + s.nm) * sizeof *u);
         for (i = 0; i < nf; i++) {
