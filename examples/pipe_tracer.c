@@ -64,27 +64,6 @@ static double probe(const sph_isph *s, double V, const double *p,
     return w0;
 }
 
-/* Drops from the lists of x^n every (fluid i, mirror j) pair with i behind
- * j's wall plane: at the convex lip of the step, mirrors of one face reach
- * particles beyond the corner through the solid, the PPE loses symmetry
- * (CG stalls) and the lip's particles run at twice the inflow peak speed.
- * Generic: belongs in sph_isph.h's neighbour build, here until it is. */
-static void lip_filter(sph_isph *s)
-{
-    int64_t *ns = s->cells.nb_start, w = 0, k, k0;
-    int i, *nb = s->cells.nb;
-    for (i = 0; i < s->n + s->nm; i++) {
-        for (k0 = w, k = ns[i]; k < ns[i + 1]; k++) {
-            int j = nb[k];
-            const double *pl = j >= s->n && i < s->n ? s->sm.w[s->sm.wall[j - s->n]].n : NULL;
-            if (!pl || pl[0] * s->x[i][0] + pl[1] * s->x[i][1] + pl[2] * s->x[i][2] + pl[3] >= 0)
-                nb[w++] = j;
-        }
-        ns[i] = k0;
-    }
-    ns[s->n + s->nm] = w;
-}
-
 int main(int argc, char **argv)
 {
     sph_case_param P[] = {
@@ -192,7 +171,6 @@ int main(int argc, char **argv)
         else if (s.dt > 0.5 * (tn - s.t)) s.dt = 0.5 * (tn - s.t);
         /* flow: dt, removals, mirrors, neighbour lists of x^n */
         if ((st = sph_isph_begin(&s)) != SPH_OK) break;
-        lip_filter(&s);
         /* species: zero-flux mirrors, diffusion, sources over s.dt */
         sph_mirror_copy(&s.sm, s.n, sizeof *c, c);
         st = sph_species_diffusion_step(&sp, &dd, s.n, (const double (*)[3])s.x, s.V, NULL,

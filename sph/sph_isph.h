@@ -489,6 +489,28 @@ static inline int sph__isph_insert(sph_isph *s, double dt)
     return SPH_OK;
 }
 
+/* Drops from the fluid rows every mirror whose wall plane the fluid
+ * particle is behind: at a convex edge (the lip of a step) a particle on
+ * one face would otherwise see, through the solid, the mirrors made across
+ * the other face. Such pairs made the PPE non-symmetric (one entry pair
+ * 143x apart at the pipe tracer's lip, examples/pipe_tracer.c) and CG
+ * stalled; along flat walls and at concave corners nothing is dropped. */
+static inline void sph__isph_lip_filter(sph_isph *s)
+{
+    int64_t *ns = s->cells.nb_start, w = 0, k, k0;
+    int i, *nb = s->cells.nb, n = s->n;
+    for (i = 0; i < n + s->nm; i++) {
+        for (k0 = w, k = ns[i]; k < ns[i + 1]; k++) {
+            int j = nb[k];
+            const double *pl = j >= n && i < n ? s->sm.w[s->sm.wall[j - n]].n : NULL;
+            if (!pl || pl[0] * s->x[i][0] + pl[1] * s->x[i][1] + pl[2] * s->x[i][2] + pl[3] >= 0)
+                nb[w++] = j;
+        }
+        ns[i] = k0;
+    }
+    ns[n + s->nm] = w;
+}
+
 /* Wraps, checks for escaped particles, builds the mirrors and the
  * neighbour lists of fluid + mirrors, and the volumes V = dx^dim
  * (constant: incompressible). */
@@ -542,6 +564,8 @@ static inline int sph__isph_neighbours(sph_isph *s)
                  e >= 0 ? s->x[e][0] : 0.0, e >= 0 ? s->x[e][1] : 0.0, e >= 0 ? s->x[e][2] : 0.0);
         return st;
     }
+    if (s->walls && s->nm) sph__isph_lip_filter(s); /* (plane test on raw x: walls must
+                                                       not be tilted along a periodic axis) */
     for (i = 0; i < s->n + s->nm; i++) s->V[i] = v;
     return SPH_OK;
 }

@@ -1854,7 +1854,7 @@ static inline int sph_mesh_fill_tube(double l, double d, double dx, int *n, doub
     *n = 0; *x = NULL;
     if (!(l > 0) || !(d > 0) || !(dx > 0) || l / dx > 1e7 || d / dx > 1e5) return SPH_ERR_ARG;
     nl = (int)floor(l / dx + 0.5);
-    nr = (int)floor(0.5 * d / dx + 0.5);
+    nr = (int)floor(0.5 * d / dx + 0.5 + 1e-9); /* odd ny * dx rounded below ny */
     if (nl < 1 || nr < 1) return SPH_ERR_ARG;
     for (pass = 0; pass < 2; pass++) {
         cnt = 0;
