@@ -39,7 +39,8 @@
  *                   the thrombin amplification of the shear rate if on;
  *   sph_isph_finish: predictor with them (ACTION 4), PPE (5), corrector
  *                   (6), move (7), inflow, shifting;
- *   dt control:     s.dt_ext = min(spring limit, species diffusion limit).
+ *   dt control:     s.dt_ext = min(spring limit, species diffusion limit,
+ *                   desc.cfl_solid dx / Umax once a clot exists).
  * Solid particles stay in the PPE like any other (monolithic: no
  * interface); only the springs make them solid.
  *
@@ -114,6 +115,13 @@ typedef struct sph_thrombus_desc {
                              viscous / aggregation (0: dx) */
     double visc_factor;   /* [-] viscous model (0: 100) */
     double k_ag;          /* [N/m] aggregation (0: 0.005) */
+    double cfl_solid;     /* [-] Umax dt / dx while any particle is solid or
+                             activated (0: 0.1; < 0: the solver's CFL only).
+                             The injured pipe at the solver's 0.25 ran away
+                             at t = 0.18 - 0.26 s once the clot filled 25 -
+                             45 % of the pipe, at every shifting variant,
+                             Phi 1e3 - 1e5 and E 20 - 2000 Pa; at 0.1 it
+                             held to 0.4 s (examples/injury_pipe.c) */
     double amp_dist;      /* [m] > 0: the thrombin amplification of the
                              species parameters acts only within this
                              distance of the injured wall (at most 2h, the
@@ -166,6 +174,7 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
     if (!(th->d.act_dist > 0)) th->d.act_dist = s->d.dx;
     if (!(th->d.visc_factor > 0)) th->d.visc_factor = 100.0;
     if (!(th->d.k_ag > 0)) th->d.k_ag = 0.005;
+    if (th->d.cfl_solid == 0) th->d.cfl_solid = 0.1;
     if (th->d.model < 0 || th->d.model > SPH_THROMBUS_NONE ||
         (st = sph_species_params_check(&th->sp)) != SPH_OK) {
         snprintf(th->msg, sizeof th->msg, "thrombus: bad desc (model %d) or species parameters",
@@ -344,6 +353,8 @@ static inline int sph_thrombus_step(sph_thrombus *th)
     double rho = s->d.rho;
     th->msg[0] = 0;
     s->dt_ext = th->d.no_spring_dt ? th->dt_species : fmin(th->dt_species, th->dt_springs);
+    if (th->n_solid > 0 && th->d.cfl_solid > 0 && s->umax > 0)
+        s->dt_ext = fmin(s->dt_ext, th->d.cfl_solid * s->d.dx / s->umax);
     if (!(s->dt_ext < HUGE_VAL)) s->dt_ext = 0;
     st = sph_isph_begin(s);
     if (st == SPH_OK) st = sph__thrombus_remap(th);

@@ -4,12 +4,14 @@
  *   - the clot bonds within 2h (brute-force count) and anchors to the
  *     wall (its first row, within dx/2);
  *   - under a weak flow it holds: anchors intact, centroid moves < dx/4;
- *     under a strong flow it breaks off as an embolus: anchors broken,
- *     centroid carried downstream by many dx; both asserted;
+ *     under a strong flow it breaks off as an embolus: anchors and more
+ *     than half as many bonds as it had broken, centroid carried
+ *     downstream by many dx; both asserted;
  *   - dt control: a stiff clot (E = 5 kPa, set vibrating with random
  *     velocities of 1 mm/s) runs stably with the springs in the dt
- *     control, and the same run without them (the flow's own dt, above the
- *     network's limit) blows up; both asserted;
+ *     control (the clot CFL cap of sph_thrombus.h off in both runs), and
+ *     the same run without them (the flow's own dt, above the network's
+ *     limit) blows up; both asserted;
  *   - the earlier approaches: with the viscous and the aggregation models
  *     the flow near the injured wall is slower than the healthy run's.
  * H = 1 mm, 20 particles across, L = 2 mm, nu = 3.3e-6 m^2/s, rho = 1060.
@@ -65,6 +67,7 @@ static run_out run(int model, double g, double E, double kick, int no_dt, int st
     memset(&td, 0, sizeof td);
     td.model = model; td.species = -1; td.E = E; td.no_spring_dt = no_dt;
     td.injured_region = 5; td.act_dist = 2.5 * dx;
+    if (no_dt || kick) td.cfl_solid = -1; /* the spring limit alone, with and without */
     if (r.st == SPH_OK) r.st = sph_thrombus_init(&th, &td, &s);
     if (r.st != SPH_OK) { printf("  init: %s %s\n", s.msg, th.msg); return r; }
     for (i = 0; i < n; i++)
@@ -137,7 +140,7 @@ int main(void)
     CHECK_EQ_INT(weak.anchors, weak.anchors0);
     CHECK_EQ_INT(weak.broken, 0);
     CHECK(fabs(weak.move) < dx);     /* elastic: the clot leans, does not go */
-    CHECK(strong.anchors < strong.anchors0 / 2);
+    CHECK(strong.anchors < strong.anchors0 && strong.broken > strong.bonds0 / 2);
     CHECK(strong.move > 5 * dx);
     /* dt control: 300 steps of a still channel with a pre-stressed stiff clot */
     stiff = run(SPH_THROMBUS_SPRINGS, 0.0, 5000.0, 1e-3, 0, 300, 0);
