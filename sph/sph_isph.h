@@ -219,10 +219,6 @@ typedef struct sph_isph {
                              (set between sph_isph_begin and _finish) */
     double dt_ext;        /* [s] the caller's extra dt limit (springs,
                              species diffusion; 0: none) */
-    const unsigned char *no_shift; /* caller's [n_max] flags (attached, so
-                             they follow the particles): 1 = never shifted
-                             (solid particles: shifting would move material
-                             points of the spring network); NULL: none */
     double buf;           /* [m] inlet buffer depth (desc.open_buffer) */
     void *att[SPH_ISPH_MAX_ATTACH];
     size_t att_elem[SPH_ISPH_MAX_ATTACH];
@@ -668,7 +664,6 @@ static inline void sph__isph_shift_vectors(sph_isph *s, double dt, double umax)
             for (a = 0; a < 3; a++) s->dr[i][a] = -s->d.shift_coef * h * ui * dt * acc[a];
         }
         if (dim == 2) s->dr[i][2] = 0;
-        if (s->no_shift && s->no_shift[i]) s->dr[i][0] = s->dr[i][1] = s->dr[i][2] = 0;
         len = sqrt(s->dr[i][0] * s->dr[i][0] + s->dr[i][1] * s->dr[i][1] + s->dr[i][2] * s->dr[i][2]);
         if (len > cap) for (a = 0; a < 3; a++) s->dr[i][a] *= cap / len;
     }
@@ -681,16 +676,13 @@ static inline void sph__isph_inlet_buffer(sph_isph *s, double t)
     int i, n = s->n;
     SPH_OMP(omp parallel for schedule(static))
     for (i = 0; i < n; i++) {
-        int p, a;
+        int p;
         for (p = 0; p < s->op.nport; p++) {
             const sph_open_port *P = &s->op.port[p];
-            double e[3], dn = 0, r2 = 0;
+            double r2, dn;
             if (P->cond != SPH_MESH_INLET) continue;
-            for (a = 0; a < 3; a++) e[a] = s->x[i][a] - P->c[a];
-            for (a = 0; a < 3; a++) dn += e[a] * P->n[a];
-            if (dn >= s->buf || dn < 0) continue;
-            for (a = 0; a < 3; a++) r2 += (e[a] - dn * P->n[a]) * (e[a] - dn * P->n[a]);
-            if (r2 > P->radius * P->radius) continue;
+            dn = sph_open_port_coords(P, s->x[i], &r2);
+            if (dn >= s->buf || dn < 0 || r2 > P->radius * P->radius) continue;
             sph_open_inflow(&s->op, p, s->x[i], t, s->u[i]);
             break;
         }
@@ -711,12 +703,8 @@ static inline void sph__isph_shift_ports(sph_isph *s)
         int p, a;
         for (p = 0; p < s->op.nport; p++) {
             const sph_open_port *P = &s->op.port[p];
-            double e[3], dn = 0, r2 = 0, R = P->radius + s->d.dx, dd = 0;
-            for (a = 0; a < 3; a++) e[a] = s->x[i][a] - P->c[a];
-            for (a = 0; a < 3; a++) dn += e[a] * P->n[a];
-            if (dn >= r) continue;
-            for (a = 0; a < 3; a++) r2 += (e[a] - dn * P->n[a]) * (e[a] - dn * P->n[a]);
-            if (r2 > R * R) continue;
+            double r2, R = P->radius + s->d.dx, dd = 0, dn = sph_open_port_coords(P, s->x[i], &r2);
+            if (dn >= r || r2 > R * R) continue;
             for (a = 0; a < 3; a++) dd += s->dr[i][a] * P->n[a];
             for (a = 0; a < 3; a++) s->dr[i][a] -= dd * P->n[a];
         }

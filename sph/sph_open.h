@@ -227,15 +227,26 @@ static inline int sph_open_setup(sph_open *o, const sph_open_desc *d, const sph_
     return SPH_OK;
 }
 
+/* Where x stands against port P: returns its distance along the inward
+ * normal n.(x - c) [m] (< 0: past the port) and sets *r2 to the squared
+ * distance from the centroid within the port's plane [m^2]. */
+static inline double sph_open_port_coords(const sph_open_port *P, const double *x, double *r2)
+{
+    double e[3], dn = 0;
+    int a;
+    for (a = 0; a < 3; a++) e[a] = x[a] - P->c[a];
+    for (a = 0; a < 3; a++) dn += e[a] * P->n[a];
+    *r2 = 0;
+    for (a = 0; a < 3; a++) *r2 += (e[a] - dn * P->n[a]) * (e[a] - dn * P->n[a]);
+    return dn;
+}
+
 /* Profile shape at x on port P (before the seeds' scaling) [m/s]. */
 static inline double sph__open_shape(const sph_open *o, const sph_open_port *P, const double *x)
 {
-    double e[3], dn = 0, r2 = 0, s;
-    int a;
+    double r2, s;
     if (o->d.profile == SPH_OPEN_FLAT) return P->u_mean;
-    for (a = 0; a < 3; a++) e[a] = x[a] - P->c[a];
-    for (a = 0; a < 3; a++) dn += e[a] * P->n[a];
-    for (a = 0; a < 3; a++) r2 += (e[a] - dn * P->n[a]) * (e[a] - dn * P->n[a]);
+    sph_open_port_coords(P, x, &r2);
     s = 1.0 - r2 / (P->radius * P->radius);
     return (o->dim == 3 ? 2.0 : 1.5) * P->u_mean * (s > 0 ? s : 0.0);
 }
@@ -263,14 +274,11 @@ static inline void sph_open_inflow(const sph_open *o, int p, const double *x, do
  * centroid along the plane), or -1. */
 static inline int sph_open_behind(const sph_open *o, const double *x)
 {
-    int p, a;
+    int p;
     for (p = 0; p < o->nport; p++) {
         const sph_open_port *P = &o->port[p];
-        double e[3], dn = 0, r2 = 0, R = P->radius + o->d.dx;
-        for (a = 0; a < 3; a++) e[a] = x[a] - P->c[a];
-        for (a = 0; a < 3; a++) dn += e[a] * P->n[a];
+        double r2, R = P->radius + o->d.dx, dn = sph_open_port_coords(P, x, &r2);
         if (!(dn < 0) || dn < -2.0 * R) continue;
-        for (a = 0; a < 3; a++) r2 += (e[a] - dn * P->n[a]) * (e[a] - dn * P->n[a]);
         if (r2 <= R * R) return p;
     }
     return -1;
@@ -288,13 +296,10 @@ static inline int sph_open_seed(sph_open *o, int n, const double (*x)[3])
     for (i = 0; i < n; i++)
         for (p = 0; p < o->nport; p++) {
             sph_open_port *P = &o->port[p];
-            double e[3], dn = 0, r2 = 0;
+            double r2, dn;
             if (P->cond != SPH_MESH_INLET) continue;
-            for (a = 0; a < 3; a++) e[a] = x[i][a] - P->c[a];
-            for (a = 0; a < 3; a++) dn += e[a] * P->n[a];
-            if (!(dn >= 0 && dn < dx * (1 - 1e-9))) continue;
-            for (a = 0; a < 3; a++) r2 += (e[a] - dn * P->n[a]) * (e[a] - dn * P->n[a]);
-            if (r2 > P->radius * P->radius) continue;
+            dn = sph_open_port_coords(P, x[i], &r2);
+            if (!(dn >= 0 && dn < dx * (1 - 1e-9)) || r2 > P->radius * P->radius) continue;
             if (o->nseed == o->cap_seed) {
                 int c = o->cap_seed ? 2 * o->cap_seed : 256;
                 double (*s)[3] = realloc(o->seed, (size_t)c * sizeof *s);

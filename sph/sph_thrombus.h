@@ -200,7 +200,7 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
         return st;
     }
     /* Solid particles are shifted like the others. Exempting them
-     * (s.no_shift = th->solid) was tried in examples/injury_pipe.c at
+     * from the shift was tried in examples/injury_pipe.c at
      * dx = 2.5 mm: the aggregation run then failed at t = 0.14 s (a
      * runaway of fluid particles beside the unshifted clot) instead of
      * holding to 0.4 s, and the thrombus run failed at 0.18 s instead of

@@ -154,10 +154,7 @@ static void ports(void)
     for (k = 0; k < 100; k++) {
         int c = sph_open_advance(&o, 1e-4, (k + 1) * 1e-4, 100000, xn, un);
         CHECK(c >= 0);
-        for (i = 0; i < c; i++) {
-            CHECK(xn[i][0] >= 0 && xn[i][0] < 0.16 * 2 * 1.2 * 1e-4);
-            q += 0;
-        }
+        for (i = 0; i < c; i++) CHECK(xn[i][0] >= 0 && xn[i][0] < 0.16 * 2 * 1.2 * 1e-4);
     }
     q = o.inserted * dx * dx * dx / 1e-2; /* [m^3/s] */
     Apoly = o.port[0].cond == SPH_MESH_INLET ? o.port[0].area : o.port[1].area;
