@@ -173,12 +173,9 @@ int main(int argc, char **argv)
         if ((st = sph_isph_begin(&s)) != SPH_OK) break;
         /* species: zero-flux mirrors, diffusion, sources over s.dt */
         sph_mirror_copy(&s.sm, s.n, sizeof *c, c);
-        st = sph_species_diffusion_step(&sp, &dd, s.n, (const double (*)[3])s.x, s.V, NULL,
-                                        (const double (*)[SPH_NSPECIES])c, s.cells.nb_start,
-                                        s.cells.nb, s.dt, cn, &bad);
-        if (st == SPH_OK) st = sph_species_step_expmid_n(&sp, s.n, NULL, s.dt, cn, &bad);
+        st = sph_species_transport_step(&sp, &dd, s.n, (const double (*)[3])s.x, s.V, NULL, c,
+                                        s.cells.nb_start, s.cells.nb, s.dt, cn, &bad);
         if (st != SPH_OK) { snprintf(s.msg, sizeof s.msg, "species, particle %d", bad); break; }
-        memcpy(c, cn, (size_t)s.n * sizeof *c);
         /* flow: predictor, PPE, corrector, move, inflow, shifting */
         if ((st = sph_isph_finish(&s)) != SPH_OK) break;
         cgsum += s.ppe_iter;

@@ -22,6 +22,7 @@
  *                                     nb_start, nb, dt, c_new, &bad);
  *     st = sph_species_step_expmid_n(&p, n, amp, dt, c_new, &bad);
  *     // amp[i] = sph_species_amplification(&p, ssr[i]) or amp = NULL (1)
+ *     // or both at once, back into c: sph_species_transport_step(..., c, ..., dt, work, &bad)
  *     if (st != SPH_OK) fprintf(stderr, "%s at %d\n", sph_status_str(st), bad);
  *
  * Model (thesis section 4.1, eqs. 4.1 and 4.4 - 4.14; MODEL.md section 5):
@@ -172,6 +173,7 @@
 #endif
 
 #include <math.h>
+#include <string.h>
 #include <stdint.h>
 #include <stddef.h>
 
@@ -827,6 +829,28 @@ static inline int sph_species_diffusion_step(const sph_species_params *p,
     for (i = 0; i < n; i++)
         for (s = 0; s < SPH_NSPECIES; s++) c_out[i][s] = c[i][s] + dt * c_out[i][s];
     return SPH_OK;
+}
+
+/* One transport step of every species over dt [s]: the explicit diffusion
+ * step, then the sources by the stable exponential midpoint step
+ * (sph_species_step_expmid_n), the result back in c. Arguments as
+ * sph_species_diffusion_step (the caller has set the mirrors' c, vol,
+ * amp); work has n rows and must not alias c. On failure c is unchanged
+ * and *bad is the particle. */
+static inline int sph_species_transport_step(const sph_species_params *p,
+                                             const sph_species_diffusion_desc *d,
+                                             int n, const double (*x)[3],
+                                             const double *vol, const double *amp,
+                                             double (*c)[SPH_NSPECIES],
+                                             const int64_t *nb_start, const int *nb,
+                                             double dt, double (*work)[SPH_NSPECIES],
+                                             int *bad)
+{
+    int st = sph_species_diffusion_step(p, d, n, x, vol, amp, (const double (*)[SPH_NSPECIES])c,
+                                        nb_start, nb, dt, work, bad);
+    if (st == SPH_OK) st = sph_species_step_expmid_n(p, n, amp, dt, work, bad);
+    if (st == SPH_OK && n > 0) memcpy(c, work, (size_t)n * sizeof *c);
+    return st;
 }
 
 /* ------------------------------------------------------------------------

@@ -323,17 +323,13 @@ static inline int sph__thrombus_species(sph_thrombus *th)
     th->dt_species = sph_species_diffusion_dt(&th->sp, &th->dd, amax);
     st = sph__thrombus_cap_dt(th, th->dt_species, "species diffusion");
     if (st != SPH_OK) return st;
-    st = sph_species_diffusion_step(&th->sp, &th->dd, n, (const double (*)[3])s->x, s->V,
-                                    th->amp, (const double (*)[SPH_NSPECIES])th->c,
-                                    s->cells.nb_start, s->cells.nb, s->dt, th->cw, &bad);
-    if (st == SPH_OK) st = sph_species_step_expmid_n(&th->sp, n, th->amp, s->dt, th->cw, &bad);
-    if (st != SPH_OK) {
+    st = sph_species_transport_step(&th->sp, &th->dd, n, (const double (*)[3])s->x, s->V,
+                                    th->amp, th->c, s->cells.nb_start, s->cells.nb, s->dt,
+                                    th->cw, &bad);
+    if (st != SPH_OK)
         snprintf(th->msg, sizeof th->msg, "thrombus: species at step %ld: %s (particle %d)",
                  s->step, sph_status_str(st), bad);
-        return st;
-    }
-    memcpy(th->c, th->cw, (size_t)n * sizeof *th->c);
-    return SPH_OK;
+    return st;
 }
 
 /* Remaps the network after the solver's removals / insertions. */

@@ -72,12 +72,9 @@ static void run(double diff)
         if (s.dt > t_end - s.t) s.dt = t_end - s.t;
         if ((st = sph_isph_begin(&s)) != SPH_OK) break;
         sph_mirror_copy(&s.sm, s.n, sizeof *c, c);
-        st = sph_species_diffusion_step(&sp, &dd, s.n, (const double (*)[3])s.x, s.V, NULL,
-                                        (const double (*)[SPH_NSPECIES])c, s.cells.nb_start,
-                                        s.cells.nb, s.dt, cn, &bad);
-        if (st == SPH_OK) st = sph_species_step_expmid_n(&sp, s.n, NULL, s.dt, cn, &bad);
+        st = sph_species_transport_step(&sp, &dd, s.n, (const double (*)[3])s.x, s.V, NULL, c,
+                                        s.cells.nb_start, s.cells.nb, s.dt, cn, &bad);
         if (st != SPH_OK) { printf("  species: %s at particle %d\n", sph_status_str(st), bad); break; }
-        memcpy(c, cn, (size_t)s.n * sizeof *c);
         for (i = 0; i < s.n; i++) age[i] += s.dt; /* inflow rows come in at 0 after finish */
         if ((st = sph_isph_finish(&s)) != SPH_OK) { printf("  %s\n", s.msg); break; }
         cg += s.ppe_iter;
