@@ -146,8 +146,10 @@ static inline int sph_cells_init(sph_cells *c, const sph_cells_desc *d)
 {
     int a;
     long total = 1;
+    if (!c) return SPH_ERR_ARG;
     memset(c, 0, sizeof *c);
     sph_error_clear(&c->err);
+    if (!d) return sph_error_set(&c->err, SPH_ERR_ARG, -1, "cells: no desc");
     c->dim = d->dim ? d->dim : 3;
     c->max_nb = d->max_neighbours ? d->max_neighbours : SPH_CELLS_DEFAULT_CAP;
     c->radius = d->radius;
@@ -398,8 +400,9 @@ static inline int sph_cells_build(sph_cells *c, int n, const double (*x)[3])
     sph_error_clear(&c->err);
     c->err_count = 0;
     c->n = 0;
-    if (n < 0 || c->ncell < 1)
-        return sph_error_set(&c->err, SPH_ERR_ARG, -1, "cells build: n %d < 0 or no init", n);
+    if (n < 0 || c->ncell < 1 || (n > 0 && !x))
+        return sph_error_set(&c->err, SPH_ERR_ARG, -1, "cells build: n %d < 0, no positions or no init",
+                             n);
     if (sph__cells_grow((void **)&c->cell_start, ((size_t)c->ncell + 1) * sizeof(int)) ||
         sph__cells_grow((void **)&c->nb_start, ((size_t)n + 1) * sizeof(int64_t)))
         return sph_error_set(&c->err, SPH_ERR_NOMEM, -1, "cells build: out of memory");

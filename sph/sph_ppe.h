@@ -257,6 +257,7 @@ typedef struct sph_ppe {
     double *part;    /* [4 * blocks] partial sums */
     int64_t cap_pairs;
     int cap_f, cap_all, cap_blk;
+    int ready;       /* 1 after a setup that succeeded: solve refuses otherwise */
 } sph_ppe;
 
 /* Checks the desc; allocates nothing. Enters with any s, leaves it ready
@@ -290,6 +291,7 @@ static inline void sph_ppe_free(sph_ppe *s)
     s->coef = s->inv_diag = s->vol = s->bconst = NULL;
     s->r = s->q = s->f = s->p = s->part = NULL;
     s->cap_pairs = 0; s->cap_f = s->cap_all = s->cap_blk = 0;
+    s->ready = 0;
 }
 
 static inline int sph__ppe_grow(double **p, size_t count)
@@ -334,6 +336,7 @@ static inline int sph_ppe_setup(sph_ppe *s, int n_fluid, int n_mirror,
     sph_domain dom;
     double eta2;
     sph_error_clear(&s->err);
+    s->ready = 0; /* a failed setup leaves nothing a solve could use */
     if (n_fluid < 0 || n_mirror < 0 || !nb_start || (n_fluid > 0 && (!x || !V)) ||
         (n_mirror > 0 && !mirror_src) || n_fluid > INT32_MAX - n_mirror)
         return sph_error_set(&s->err, SPH_ERR_ARG, -1,
@@ -343,6 +346,13 @@ static inline int sph_ppe_setup(sph_ppe *s, int n_fluid, int n_mirror,
     pairs = nb_start[n_fluid] - nb_start[0];
     if (nb_start[0] != 0 || pairs < 0 || (pairs > 0 && !nb))
         return sph_error_set(&s->err, SPH_ERR_ARG, -1, "ppe setup: bad neighbour lists");
+    /* Row offsets must not decrease: a row past nb_start[n_fluid] would write
+     * beyond the coefficients sized from it. */
+    for (i = 0; i < n_fluid; i++)
+        if (nb_start[i + 1] < nb_start[i])
+            return sph_error_set(&s->err, SPH_ERR_ARG, i,
+                                 "ppe setup: nb_start decreases at row %d (%lld -> %lld)", i,
+                                 (long long)nb_start[i], (long long)nb_start[i + 1]);
     for (k = 0; k < n_mirror; k++) {
         if (mirror_src[k] < 0 || mirror_src[k] >= n_fluid)
             return sph_error_set(&s->err, SPH_ERR_ARG, n_fluid + k,
@@ -421,6 +431,7 @@ SPH_OMP(omp parallel for schedule(static) reduction(min:bad, nanv))
         return sph_error_set(&s->err, SPH_ERR_NAN, nanv,
                              "ppe setup: particle %d has a non-finite position, volume or coefficient",
                              nanv);
+    s->ready = 1;
     return SPH_OK;
 nomem:
     return sph_error_set(&s->err, SPH_ERR_NOMEM, -1,
@@ -474,7 +485,7 @@ static inline double sph__ppe_sum(const sph_ppe *s, int c)
  * their own solver on the same operator. */
 static inline int sph_ppe_apply(sph_ppe *s, double *v, double *out)
 {
-    if (!s->part || !v || !out) return SPH_ERR_ARG;
+    if (!s->ready || !s->part || !v || !out) return SPH_ERR_ARG;
     sph__ppe_apply(s, v, out);
     return SPH_OK;
 }
@@ -505,8 +516,9 @@ static inline double sph__ppe_residual(sph_ppe *s, double *psi)
  * Returns SPH_OK when |f - A psi| <= tol |f|; SPH_ERR_NOCONV when the cap
  * is reached or CG breaks down (psi keeps the last iterate, finite);
  * SPH_ERR_NAN when rhs or the warm start has a non-finite value (psi
- * untouched); SPH_ERR_ARG before a setup. A zero right-hand side gives
- * psi = 0 on fluid (mirrors b) with 0 iterations. */
+ * untouched); SPH_ERR_ARG before a setup that succeeded (a setup that
+ * failed, on NaN volumes say, leaves nothing to solve). A zero right-hand
+ * side gives psi = 0 on fluid (mirrors b) with 0 iterations. */
 static inline int sph_ppe_solve(sph_ppe *s, const double *rhs, double *psi,
                                 sph_ppe_result *res)
 {
@@ -517,8 +529,9 @@ static inline int sph_ppe_solve(sph_ppe *s, const double *rhs, double *psi,
     if (!res) res = &rdummy;
     memset(res, 0, sizeof *res);
     sph_error_clear(&s->err);
-    if (!s->part || (nf > 0 && (!rhs || !psi)))
-        return sph_error_set(&s->err, SPH_ERR_ARG, -1, "ppe solve: no setup or no rhs / psi");
+    if (!s->ready || !s->part || (nf > 0 && (!rhs || !psi)))
+        return sph_error_set(&s->err, SPH_ERR_ARG, -1,
+                             "ppe solve: no successful setup (or no rhs / psi)");
     for (i = nf - 1; i >= 0; i--) if (!isfinite(rhs[i]) || !isfinite(psi[i])) bad = i + 1;
     if (bad)
         return sph_error_set(&s->err, SPH_ERR_NAN, bad - 1,

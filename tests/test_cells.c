@@ -189,8 +189,13 @@ static void error_cases(void)
     CHECK_EQ_INT(sph_cells_init(&c, &d), SPH_ERR_ARG);
     d.periodic[2] = 0; d.radius = 1e-6; /* 1e21 cells */
     CHECK_EQ_INT(sph_cells_init(&c, &d), SPH_ERR_ARG);
+    /* Misuse: no desc, no positions (refused, not a crash). */
+    CHECK_EQ_INT(sph_cells_init(&c, NULL), SPH_ERR_ARG);
+    CHECK_EQ_INT(sph_cells_init(NULL, &d), SPH_ERR_ARG);
     d.radius = 1;
     CHECK_EQ_INT(sph_cells_init(&c, &d), SPH_OK);
+    CHECK_EQ_INT(sph_cells_build(&c, 4, NULL), SPH_ERR_ARG);
+    CHECK(strstr(c.err.msg, "no positions") != NULL);
     /* n = 0 is valid and empty; n < 0 is not. */
     CHECK_EQ_INT(sph_cells_build(&c, 0, (const double (*)[3])x), SPH_OK);
     CHECK_EQ_INT(c.nb_start[0], 0);

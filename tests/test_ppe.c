@@ -439,8 +439,30 @@ static void test_status(void)
     CHECK_EQ_INT(sph_ppe_init(&p, &bad), SPH_OK);
     {
         int src_bad = s.nf; /* a mirror whose source is not a fluid particle */
+        int64_t *st2 = malloc(((size_t)s.nf + 1) * sizeof *st2);
+        double *V2 = malloc((size_t)s.n * sizeof *V2);
         CHECK_EQ_INT(sph_ppe_setup(&p, s.nf, 1, s.cells.nb_start, s.cells.nb,
                                    (const double (*)[3])s.x, s.V, &src_bad, NULL, NULL), SPH_ERR_ARG);
+        /* a good setup, then one with a NaN volume: the solve must refuse,
+         * not return the earlier setup's (or a zero) answer as SPH_OK */
+        CHECK_EQ_INT(sph_ppe_setup(&p, s.nf, 0, s.cells.nb_start, s.cells.nb,
+                                   (const double (*)[3])s.x, s.V, NULL, NULL, NULL), SPH_OK);
+        memcpy(V2, s.V, (size_t)s.n * sizeof *V2);
+        V2[3] = NAN;
+        CHECK_EQ_INT(sph_ppe_setup(&p, s.nf, 0, s.cells.nb_start, s.cells.nb,
+                                   (const double (*)[3])s.x, V2, NULL, NULL, NULL), SPH_ERR_NAN);
+        for (i = 0; i < s.nf; i++) rhs[i] = 1.0 - 2.0 * (i % 2);
+        CHECK_EQ_INT(sph_ppe_solve(&p, rhs, psi, &res), SPH_ERR_ARG);
+        CHECK_EQ_INT(sph_ppe_apply(&p, psi, rhs), SPH_ERR_ARG);
+        /* row offsets that decrease inside (the ends still agree): refused
+         * with the row, before any coefficient is written */
+        memcpy(st2, s.cells.nb_start, ((size_t)s.nf + 1) * sizeof *st2);
+        st2[s.nf / 2] = st2[s.nf] + 1000;
+        CHECK_EQ_INT(sph_ppe_setup(&p, s.nf, 0, st2, s.cells.nb, (const double (*)[3])s.x, s.V,
+                                   NULL, NULL, NULL), SPH_ERR_ARG);
+        CHECK_EQ_INT(p.err.index, s.nf / 2);
+        free(st2);
+        free(V2);
     }
     sph_ppe_free(&p);
 #ifdef _OPENMP
