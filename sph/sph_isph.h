@@ -430,7 +430,7 @@ static inline int sph__isph_init(sph_isph *s, const sph_isph_desc *d, int n)
     pd.tol = s->d.ppe_tol;
     pd.max_iter = s->d.ppe_max_iter;
     st = sph_ppe_init(&s->ppe, &pd);
-    if (st != SPH_OK) return sph_error_set(&s->err, st, -1, "isph: init: PPE: %s", sph_status_str(st));
+    if (st != SPH_OK) return sph_error_set(&s->err, st, -1, "isph: init: %s", s->ppe.err.msg);
     s->dt = 0;
     return sph__isph_own(s);
 }
