@@ -225,7 +225,7 @@ static inline void sph_cells_permute(const sph_cells *c, size_t elem,
     const char *src = (const char *)in;
     char *dst = (char *)out;
     int k;
-SPH_OMP(omp parallel for schedule(static))
+SPH_OMP(omp parallel for schedule(static) if(c->n >= SPH_OMP_MIN))
     for (k = 0; k < c->n; k++)
         memcpy(dst + (size_t)k * elem, src + (size_t)c->order[k] * elem, elem);
 }
@@ -339,7 +339,7 @@ static inline int sph__cells_pass(sph_cells *c, int fill)
 {
     int status = SPH_OK, n = c->n;
     size_t cand = (size_t)c->max_in_cell * (c->dim == 3 ? 27 : 9) + 64;
-    SPH_OMP(omp parallel)
+    SPH_OMP(omp parallel if(n >= SPH_OMP_MIN))
     {
         double *bx = (double *)malloc(3 * cand * sizeof(double));
         int *bi = (int *)malloc(2 * cand * sizeof(int));
@@ -415,7 +415,7 @@ static inline int sph_cells_build(sph_cells *c, int n, const double (*x)[3])
         c->cap_n = n;
     }
     /* 1. cell of every particle; the first bad particle is reported. */
-SPH_OMP(omp parallel for schedule(static))
+SPH_OMP(omp parallel for schedule(static) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++) c->pcell[i] = sph__cells_cell(c, x[i]);
     for (i = 0; i < n; i++)
         if (c->pcell[i] < 0) { bad = i; badkind = c->pcell[i]; break; }
@@ -441,7 +441,7 @@ SPH_OMP(omp parallel for schedule(static))
     c->cell_start[0] = 0;
     c->n = n;
     /* 3. coordinates in cell order (2D: z = 0). */
-SPH_OMP(omp parallel for schedule(static))
+SPH_OMP(omp parallel for schedule(static) if(n >= SPH_OMP_MIN))
     for (k = 0; k < n; k++) {
         const double *p = x[c->order[k]];
         c->sxyz[k] = p[0];

@@ -687,7 +687,7 @@ static inline int sph__isph_fill_mirror_u(sph_isph *s, double (*u)[3], double t)
     if (!s->walls || !s->nm) return SPH_OK;
     sph_mirror_fill_velocity(&s->sm, s->n, u);
     if (!s->open || !s->op.ninlet) return SPH_OK;
-    SPH_OMP(omp parallel for schedule(static))
+    SPH_OMP(omp parallel for schedule(static) if(s->nm >= SPH_OMP_MIN))
     for (k = 0; k < s->nm; k++) {
         const sph_mirror_wall *w = &s->sm.w[s->sm.wall[k]];
         int p = w->cond == SPH_MESH_INLET ? sph_open_inlet_of(&s->op, w->region) : -1;
@@ -710,7 +710,7 @@ static inline void sph__isph_lap_norm(sph_isph *s)
     const int *nb = s->cells.nb;
     int i, n = s->n, dim = s->d.dim;
     double eta2 = sph_domain_eta2_m2(&s->od);
-    SPH_OMP(omp parallel for schedule(static))
+    SPH_OMP(omp parallel for schedule(static) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++) {
         double m = 0, e[3];
         int64_t k;
@@ -732,7 +732,7 @@ static inline void sph__isph_shift_vectors(sph_isph *s, double dt, double umax)
     const int *nb = s->cells.nb;
     int i, dim = s->d.dim, n = s->n;
     double h = s->h, wdx = sph_kernel_w(s->d.dx, h, dim), cap = 0.2 * s->d.dx;
-    SPH_OMP(omp parallel for schedule(static))
+    SPH_OMP(omp parallel for schedule(static) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++) {
         double acc[3] = {0, 0, 0}, rsum = 0, e[3], len;
         int64_t k;
@@ -788,7 +788,7 @@ static inline void sph__isph_ppe_rhs(sph_isph *s, double dt)
         for (b = -m; b <= m; b++)
             for (c = dim == 3 ? -m : 0; c <= (dim == 3 ? m : 0); c++)
                 k0 += vol * sph_kernel_w(dx * sqrt((double)(a * a + b * b + c * c)), h, dim);
-    SPH_OMP(omp parallel for schedule(static))
+    SPH_OMP(omp parallel for schedule(static) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++) {
         double k = s->V[i] * sph_kernel_w(0.0, h, dim), e[3]; /* the lists omit i */
         int64_t q;
@@ -849,7 +849,7 @@ static inline int sph__isph_predictor(sph_isph *s, double dt)
                           (const double (*)[3])s->x, s->V, s->nuv,
                           (const double (*)[3])s->u, s->lap);
     if (!s->d.lap_raw) sph__isph_lap_norm(s);
-    SPH_OMP(omp parallel for schedule(static) private(a))
+    SPH_OMP(omp parallel for schedule(static) private(a) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++)
         for (a = 0; a < dim; a++) {
             double lo = s->have_lap_old && !s->fresh[i] ? s->lap_old[i][a] : s->lap[i][a];
@@ -899,11 +899,11 @@ static inline void sph__isph_correct_move(sph_isph *s, double dt)
     int i, a, n = s->n, dim = s->d.dim;
     sph_ops_gradient(&s->od, n, s->cells.nb_start, s->cells.nb, (const double (*)[3])s->x,
                      s->V, NULL, s->psi, s->gp);
-    SPH_OMP(omp parallel for schedule(static) private(a))
+    SPH_OMP(omp parallel for schedule(static) private(a) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++)
         for (a = 0; a < dim; a++) s->u[i][a] = s->ustar[i][a] - dt * s->gp[i][a];
     if (s->open) sph_open_inlet_buffer(&s->op, n, (const double (*)[3])s->x, s->u, s->buf, s->t + dt);
-    SPH_OMP(omp parallel for schedule(static) private(a))
+    SPH_OMP(omp parallel for schedule(static) private(a) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++)
         for (a = 0; a < dim; a++) s->x[i][a] += dt * s->u[i][a];
     memcpy(s->lap_old, s->lap, (size_t)n * sizeof *s->lap);
@@ -924,7 +924,7 @@ static inline int sph__isph_shift(sph_isph *s, double dt, double umax)
                               (const double (*)[3])s->u, s->G);
     sph__isph_shift_vectors(s, dt, umax);
     if (s->open) sph_open_shift_ports(&s->op, n, (const double (*)[3])s->x, s->dr, 2.0 * s->h, s->d.dx);
-    SPH_OMP(omp parallel for schedule(static) private(a))
+    SPH_OMP(omp parallel for schedule(static) private(a) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++) {
         double du[3] = {0, 0, 0};
         int b;

@@ -518,7 +518,7 @@ static inline void sph_open_inlet_buffer(const sph_open *o, int n, const double 
 {
     int i;
     if (!o->ninlet || !(depth > 0)) return;
-    SPH_OMP(omp parallel for schedule(static))
+    SPH_OMP(omp parallel for schedule(static) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++) {
         int p;
         for (p = 0; p < o->nport; p++) {
@@ -544,7 +544,7 @@ static inline void sph_open_shift_ports(const sph_open *o, int n, const double (
 {
     int i;
     if (!o->nport) return;
-    SPH_OMP(omp parallel for schedule(static))
+    SPH_OMP(omp parallel for schedule(static) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++) {
         int p, a;
         for (p = 0; p < o->nport; p++) {

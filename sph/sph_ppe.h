@@ -394,7 +394,7 @@ static inline int sph_ppe_setup(sph_ppe *s, int n_fluid, int n_mirror,
     s->mirror_src = mirror_src; s->mirror_a = mirror_a; s->mirror_b = mirror_b;
     s->singular = !has_dirichlet;
     s->project = s->nullspace == 1 || (s->nullspace == 0 && s->singular);
-SPH_OMP(omp parallel for schedule(static) reduction(min:bad, nanv))
+SPH_OMP(omp parallel for schedule(static) reduction(min:bad, nanv) if(n_fluid >= SPH_OMP_MIN))
     for (i = 0; i < n_fluid; i++) {
         double diag = 0.0, bsum = 0.0, vi = V[i], e[3];
         int64_t q;

@@ -653,7 +653,7 @@ static inline int sph_species_source_n(const sph_species_params *p, int n,
     int i, first = n, st = sph__species_check_n(p, n, c, 0.0, err, "source_n");
     if (st != SPH_OK) return st;
     if (n > 0 && !S) return sph__species_err(err, SPH_ERR_ARG, -1, "source_n");
-    SPH_OMP(omp parallel for schedule(static) reduction(min : first))
+    SPH_OMP(omp parallel for schedule(static) reduction(min : first) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++) {
         double a = amp ? amp[i] : 1.0;
         int sti = sph__species_check_row(c[i], 0);
@@ -674,7 +674,7 @@ static inline int sph_species_step_euler_n(const sph_species_params *p, int n,
 {
     int i, first = n, st = sph__species_check_n(p, n, c, dt, err, "step_euler_n");
     if (st != SPH_OK) return st;
-    SPH_OMP(omp parallel for schedule(static) reduction(min : first))
+    SPH_OMP(omp parallel for schedule(static) reduction(min : first) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++)
         if (sph_species_step_euler(p, amp ? amp[i] : 1.0, dt, c[i]) != SPH_OK &&
             i < first) first = i;
@@ -690,7 +690,7 @@ static inline int sph_species_step_expmid_n(const sph_species_params *p, int n,
 {
     int i, first = n, st = sph__species_check_n(p, n, c, dt, err, "step_expmid_n");
     if (st != SPH_OK) return st;
-    SPH_OMP(omp parallel for schedule(static) reduction(min : first))
+    SPH_OMP(omp parallel for schedule(static) reduction(min : first) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++)
         if (sph_species_step_expmid(p, amp ? amp[i] : 1.0, dt, c[i]) != SPH_OK &&
             i < first) first = i;
@@ -762,7 +762,7 @@ static inline int sph_species_diffusion_rate(const sph_species_params *p,
                              d->dom.dim, d->dom.h, d->dom.eta2);
     eta2 = sph_domain_eta2_m2(&dom); /* [m^2] */
     first = n;
-    SPH_OMP(omp parallel for schedule(static) reduction(min : first))
+    SPH_OMP(omp parallel for schedule(static) reduction(min : first) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++) {
         double ai[SPH_NSPECIES], acc[SPH_NSPECIES];
         double ampi = amp ? amp[i] : 1.0;
@@ -830,7 +830,7 @@ static inline int sph_species_diffusion_step(const sph_species_params *p,
                              "species diffusion_step: dt %g s above the limit %g s", dt, lim);
     st = sph_species_diffusion_rate(p, d, n, x, vol, amp, c, nb_start, nb, c_out, err);
     if (st != SPH_OK) return st;
-    SPH_OMP(omp parallel for schedule(static) private(s))
+    SPH_OMP(omp parallel for schedule(static) private(s) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++)
         for (s = 0; s < SPH_NSPECIES; s++) c_out[i][s] = c[i][s] + dt * c_out[i][s];
     return SPH_OK;

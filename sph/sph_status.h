@@ -23,6 +23,13 @@
  * nothing otherwise, so the headers build warning-free under -Wall either
  * way (a bare #pragma omp warns as unknown without OpenMP). SPH_RESTRICT is
  * C99's restrict, or its C++ spelling.
+ *
+ * SPH_OMP_MIN: the fewest iterations for which a particle loop forks
+ * threads (the loops say if(n >= SPH_OMP_MIN)). A fork and join costs
+ * microseconds on an idle machine and up to milliseconds on a busy one, far
+ * more than a loop over a few hundred particles; below the threshold the
+ * loop runs serial with the same result. The PPE and the springs keep
+ * their own thresholds (SPH_PPE_PAR_MIN, SPH_SPRINGS_PAR_MIN).
  */
 #ifndef SPH_STATUS_H
 #define SPH_STATUS_H
@@ -34,6 +41,9 @@
 #define SPH_OMP(x) _Pragma(#x)
 #else
 #define SPH_OMP(x)
+#endif
+#ifndef SPH_OMP_MIN
+#define SPH_OMP_MIN 2048
 #endif
 
 /* C99's restrict, which C++ lacks (g++ and clang++ spell it __restrict):
