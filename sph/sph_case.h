@@ -42,10 +42,8 @@
  *         return sph_case_end(&cs, SPH_OK, "u(t_end) / exact = %.4f", u[0] / exp(-t_end / tau));
  *     }
  * A case on the solver (sph_isph.h) lets it take the step, capped the same
- * way:
- *     sph_isph_limit_dt(&s, sph_case_dt_cap(&cs, s.t, s.dt), "output time");
- *     st = sph_isph_step(&s);
- *     sph_case_progress(&cs, s.step, s.t, s.dt, s.ppe_iter);
+ * way; sph_run.h does that loop's tail in one call (and holds the solver
+ * parameters every case shares), so that this header stays solver-free.
  *
  * Parameters: one table, each entry bound to the case's variable (double
  * for SPH_CASE_REAL, int for the others), with its default, range and help
@@ -56,8 +54,8 @@
  * rounded), a value out of range, a name not among a choice's, a flag other
  * than 0 or 1. Ranges are closed [lo, hi] unless SPH_CASE_OPEN_LO makes the
  * low end open (lo, hi]; SPH_CASE_AUTO also admits 0, meaning "the case
- * picks" - the case then calls sph_case_resolved with what it picked, and
- * sph_case_start prints it. A case refuses a parameter that does not apply,
+ * picks" - the case then calls sph_case_resolved (or sph_case_auto) with
+ * what it picked, and sph_case_start prints it. A case refuses a parameter that does not apply,
  * or a combination, with sph_case_refuse (also by name). Built in: out=
  * (output folder, default out/<case>) and --help / -h (exit status 0).
  *
@@ -88,10 +86,13 @@
  *
  * The calls, in the order a case makes them:
  *   sph_case_args, sph_case_only, sph_case_refuse, sph_case_check_size,
- *   sph_case_resolved        parameters, refusals, automatic values;
+ *   sph_case_resolved, sph_case_auto
+ *                            parameters, refusals, automatic values;
  *   sph_case_start           folder, cleaning, the parameter line;
- *   sph_case_phase           "<case>: geometry ... done in 2.1 s";
- *   sph_case_every, sph_case_due, sph_case_done, sph_case_dt_cap
+ *   sph_case_phase, sph_case_phase_end
+ *                            "<case>: geometry ... done in 2.1 s", or why not;
+ *   sph_case_every, sph_case_due, sph_case_is_due, sph_case_done,
+ *   sph_case_dt_cap
  *                            output clocks and the run's end;
  *   sph_case_frame, sph_case_walls, sph_case_csv_open / _row / _close,
  *   sph_case_table           output files (errors name the file);
@@ -105,7 +106,8 @@
  *
  * History: 2026-12 first version (positional parameters, progress line);
  * 2026-12 parameter table by name with kinds and ranges, out=, cleaning
- * of stale output, frame writer, checked row-whole CSV, output-time dt cap.
+ * of stale output, frame writer, checked row-whole CSV, output-time dt cap;
+ * 2026-12 sph_case_phase_end, sph_case_is_due, sph_case_auto.
  */
 #ifndef SPH_CASE_H
 #define SPH_CASE_H
@@ -318,6 +320,14 @@ static inline void sph_case_resolved(sph_case *c, const char *name, double value
     else if (q->integer) *q->integer = (int)value;
 }
 
+/* sph_case_resolved when the parameter is at 0 ("the case picks"); a value
+ * given on the command line stays. */
+static inline void sph_case_auto(sph_case *c, const char *name, double value)
+{
+    sph_case_param *q = sph__case_find(c, name);
+    if (q && (q->real ? *q->real : (double)*q->integer) == 0) sph_case_resolved(c, name, value);
+}
+
 static inline void sph__case_help(const sph_case *c)
 {
     int k;
@@ -507,6 +517,21 @@ static inline void sph_case_phase(sph_case *c, const char *what)
     }
 }
 
+/* Ends the phase begun by sph_case_phase when st is SPH_OK (0); otherwise
+ * reports "<what>: <status>", sets c.status = 1 and returns 1 (the case
+ * then ends: "geometry: domain error"). */
+static inline int sph_case_phase_end(sph_case *c, int st, const char *what)
+{
+    if (st == SPH_OK) {
+        sph_case_phase(c, NULL);
+        return 0;
+    }
+    if (c->phase_t > 0) fputc('\n', stderr);
+    c->phase_t = 0;
+    sph_case_fail(c, st, "%s: %s", what, sph_status_str(st));
+    return 1;
+}
+
 /* A new output clock with the given interval [s] (0: only t = 0 and
  * t_end); returns its id for sph_case_due, or -1 when all are used. */
 static inline int sph_case_every(sph_case *c, double interval)
@@ -537,14 +562,21 @@ static inline int sph_case_done(const sph_case *c, double t)
 /* 1 (once) when t has reached clock k's next output time or t_end, then
  * moves the clock on past t. A clock with no interval is due at 0 and at
  * t_end only; an unknown k is never due. */
+static inline int sph_case_is_due(const sph_case *c, int k, double t);
 static inline int sph_case_due(sph_case *c, int k, double t)
 {
-    if (k < 0 || k >= c->nclock || c->next[k] < 0) return 0;
-    if (!sph__case_reached(c, t, sph__case_time(c, k))) return 0;
+    if (!sph_case_is_due(c, k, t)) return 0;
     if (sph_case_done(c, t)) c->next[k] = -1; /* t_end: due once, then never */
     else
         while (sph__case_reached(c, t, sph__case_time(c, k))) c->next[k]++;
     return 1;
+}
+
+/* 1 when clock k is due at t, as sph_case_due, but the clock is not moved
+ * on (an output tied to another's number, e.g. a slice per frame). */
+static inline int sph_case_is_due(const sph_case *c, int k, double t)
+{
+    return k >= 0 && k < c->nclock && c->next[k] >= 0 && sph__case_reached(c, t, sph__case_time(c, k));
 }
 
 /* The largest dt [s] from t that lands on the next output time of any

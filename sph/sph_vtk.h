@@ -13,13 +13,14 @@
  *     sph_vtk_series_init(&ser, frames, 2000);
  *     for (k = 0; k <= 10 && st == SPH_OK; k++) {     // once per output time
  *         double t = 0.1 * k;                         // [s]
- *         sph_vtk_field f[2];
+ *         sph_vtk_field f[3];
  *         char name[64], path[256];
  *         f[0] = sph_vtk_scalar("pressure", p);       // [Pa], n values
  *         f[1] = sph_vtk_vector("velocity", u[0]);    // [m/s], n rows of 3
+ *         f[2] = sph_vtk_column("uz", u[0] + 2, 3, 1);  // one column of u [m/s]
  *         snprintf(name, sizeof name, "step_%06d.vtu", k);
  *         snprintf(path, sizeof path, "out/case/%s", name);   // the folder must exist
- *         st = sph_vtk_write_points(path, n, (const double (*)[3])x, 2, f);
+ *         st = sph_vtk_write_points(path, n, (const double (*)[3])x, 3, f);
  *         if (st == SPH_OK)
  *             st = sph_vtk_series_add(&ser, "out/case/case.pvd", name, t);
  *         if (st != SPH_OK) fprintf(stderr, "vtk: %s\n", sph_status_str(st));
@@ -31,8 +32,11 @@
  *     holding a non-const double (*)[3] (or int (*)[3] triangles) cast it
  *     to the const type: ISO C before C23 does not convert pointers to
  *     arrays implicitly (gcc -pedantic warns).
- *   - A field is n rows of ncomp values, double (Float64) or int (Int32),
- *     row-major: a vector field of double[3] rows passes u[0] (or &u[0][0]).
+ *   - A field is n rows of ncomp values, double (Float64), int (Int32) or
+ *     unsigned char (UInt8, sph_vtk_flags), row-major: a vector field of
+ *     double[3] rows passes u[0] (or &u[0][0]). A double field may have a
+ *     stride and a scale (sph_vtk_column: one column of c[i][k], or p =
+ *     rho psi), gathered through a buffer: no copy by the caller.
  *     ncomp is 1 (scalar), 3 (vector) or anything up to 9 (a 3x3 tensor);
  *     0 means 1. Field and file names may not contain < > & " ' or control
  *     characters (they go into XML attributes unescaped).
@@ -54,7 +58,8 @@
  *     is rewritten completely after every added frame.
  *
  * Errors: SPH_OK, SPH_ERR_ARG (negative count, NULL data for a nonzero
- * count, bad ncomp, a name with forbidden characters, a triangle index out
+ * count, bad ncomp, more than one data pointer, a stride below ncomp, a
+ * non-finite scale, a name with forbidden characters, a triangle index out
  * of range, a path longer than SPH_VTK_PATH_MAX - 5, a non-finite time),
  * SPH_ERR_CAPACITY (series full), SPH_ERR_IO (open, write, close or rename
  * failed). Arguments are checked before any file is touched.
@@ -66,7 +71,8 @@
  * References: VTK file formats, "XML File Formats" (kitware.com, VTK User's
  * Guide ch. 19); ParaView's .pvd collection format.
  *
- * History: 2026-12 first version.
+ * History: 2026-12 first version; 2026-12 fields with a stride and a
+ * scale (sph_vtk_column), UInt8 flags (sph_vtk_flags).
  */
 #ifndef SPH_VTK_H
 #define SPH_VTK_H
@@ -90,35 +96,61 @@
 #define SPH_VTK_NAME_MAX 256
 #endif
 
-/* One named array on points or cells. Exactly one of d and i is non-NULL
- * (both may be NULL only when the count is 0). The data stays the
+/* One named array on points or cells. Exactly one of d, i and b is
+ * non-NULL (all may be NULL only when the count is 0). The data stays the
  * caller's; it is only read during the write call. */
 typedef struct sph_vtk_field {
     const char *name;   /* array name shown in ParaView */
     int ncomp;          /* components per row, 1..9; 0 means 1 */
     const double *d;    /* count * ncomp doubles, or NULL */
     const int *i;       /* count * ncomp ints, or NULL */
+    int stride;         /* d only: doubles from one row to the next (0: ncomp) */
+    double scale;       /* d only: each value written times this (0: 1) */
+    const unsigned char *b; /* count * ncomp bytes (flags), or NULL */
 } sph_vtk_field;
 
 static inline sph_vtk_field sph_vtk_scalar(const char *name, const double *v)
 {
     sph_vtk_field f;
-    f.name = name; f.ncomp = 1; f.d = v; f.i = NULL;
+    memset(&f, 0, sizeof f);
+    f.name = name; f.ncomp = 1; f.d = v;
     return f;
 }
 
 /* v: n rows of 3 doubles, e.g. u[0] for double u[][3]. */
 static inline sph_vtk_field sph_vtk_vector(const char *name, const double *v)
 {
-    sph_vtk_field f;
-    f.name = name; f.ncomp = 3; f.d = v; f.i = NULL;
+    sph_vtk_field f = sph_vtk_scalar(name, v);
+    f.ncomp = 3;
     return f;
 }
 
 static inline sph_vtk_field sph_vtk_int(const char *name, const int *v)
 {
-    sph_vtk_field f;
-    f.name = name; f.ncomp = 1; f.d = NULL; f.i = v;
+    sph_vtk_field f = sph_vtk_scalar(name, NULL);
+    f.i = v;
+    return f;
+}
+
+/* Flags (0 / 1, or any byte) as UInt8: n values v[0..n). */
+static inline sph_vtk_field sph_vtk_flags(const char *name, const unsigned char *v)
+{
+    sph_vtk_field f = sph_vtk_scalar(name, NULL);
+    f.b = v;
+    return f;
+}
+
+/* A scalar read with a stride and written times scale: the values
+ * scale * v[k * stride], k < n. One column of a row-major table (species
+ * k of double c[][7]: c[0] + k, stride 7) or a quantity in other units
+ * (p = rho psi: psi, stride 1, scale rho) without a copy by the caller.
+ * stride 0 means 1, scale 0 means 1 (scale 1 writes the doubles as they
+ * are, bit for bit). */
+static inline sph_vtk_field sph_vtk_column(const char *name, const double *v, int stride, double scale)
+{
+    sph_vtk_field f = sph_vtk_scalar(name, v);
+    f.stride = stride;
+    f.scale = scale;
     return f;
 }
 
@@ -157,9 +189,10 @@ static inline int sph__vtk_fields_ok(int count, int nf, const sph_vtk_field *f)
     if (nf < 0 || (nf > 0 && !f)) return 0;
     for (k = 0; k < nf; k++) {
         int nc = f[k].ncomp ? f[k].ncomp : 1;
+        int nsrc = (f[k].d != NULL) + (f[k].i != NULL) + (f[k].b != NULL);
         if (!sph__vtk_name_ok(f[k].name) || nc < 1 || nc > 9) return 0;
-        if (f[k].d && f[k].i) return 0;
-        if (count > 0 && !f[k].d && !f[k].i) return 0;
+        if (nsrc > 1 || (count > 0 && nsrc == 0)) return 0;
+        if (f[k].stride < 0 || (f[k].stride > 0 && f[k].stride < nc) || !isfinite(f[k].scale)) return 0;
     }
     return 1;
 }
@@ -171,7 +204,12 @@ static inline int sph__vtk_ncomp(const sph_vtk_field *f)
 
 static inline uint64_t sph__vtk_field_bytes(int count, const sph_vtk_field *f)
 {
-    return (uint64_t)count * (uint64_t)sph__vtk_ncomp(f) * (f->d ? 8u : 4u);
+    return (uint64_t)count * (uint64_t)sph__vtk_ncomp(f) * (f->d ? 8u : f->b ? 1u : 4u);
+}
+
+static inline const char *sph__vtk_type(const sph_vtk_field *f)
+{
+    return f->d ? "Float64" : f->b ? "UInt8" : "Int32";
 }
 
 static inline const char *sph__vtk_byte_order(void)
@@ -209,6 +247,24 @@ static inline int sph__vtk_put_int(FILE *f, const int *v, uint64_t count)
         size_t m = 0;
         for (; m < 1024 && k < count; m++, k++) buf[m] = (int32_t)v[k];
         if (fwrite(buf, 4, m, f) != m) return 0;
+    }
+    return 1;
+}
+
+/* count rows of nc doubles at v, row k at v + k * stride, each value
+ * times scale: through a buffer, as the file's contiguous Float64 rows. */
+static inline int sph__vtk_put_strided(FILE *f, const double *v, uint64_t count, int nc,
+                                       int stride, double scale)
+{
+    double buf[1024];
+    uint64_t k = 0, nbytes = count * (uint64_t)nc * 8u;
+    int a;
+    if (fwrite(&nbytes, sizeof nbytes, 1, f) != 1) return 0;
+    while (k < count) {
+        size_t m = 0;
+        for (; m + (size_t)nc <= 1024 && k < count; k++)
+            for (a = 0; a < nc; a++) buf[m++] = scale * v[k * (uint64_t)stride + (uint64_t)a];
+        if (fwrite(buf, 8, m, f) != m) return 0;
     }
     return 1;
 }
@@ -279,7 +335,7 @@ static inline void sph__vtk_data_tags(FILE *f, const char *section, int nf,
     int k;
     fprintf(f, "      <%s>\n", section);
     for (k = 0; k < nf; k++) {
-        sph__vtk_tag(f, fl[k].d ? "Float64" : "Int32", fl[k].name,
+        sph__vtk_tag(f, sph__vtk_type(&fl[k]), fl[k].name,
                      sph__vtk_ncomp(&fl[k]), *off);
         *off += 8u + sph__vtk_field_bytes(count, &fl[k]);
     }
@@ -291,10 +347,16 @@ static inline int sph__vtk_data_put(FILE *f, int nf, const sph_vtk_field *fl,
 {
     int k;
     for (k = 0; k < nf; k++) {
-        uint64_t m = (uint64_t)count * (uint64_t)sph__vtk_ncomp(&fl[k]);
-        if (fl[k].d ? !sph__vtk_put(f, fl[k].d, m * 8u)
-                    : !sph__vtk_put_int(f, fl[k].i, m))
-            return 0;
+        int nc = sph__vtk_ncomp(&fl[k]);
+        uint64_t m = (uint64_t)count * (uint64_t)nc;
+        int plain = (fl[k].stride == 0 || fl[k].stride == nc) && (fl[k].scale == 0 || fl[k].scale == 1);
+        int ok = fl[k].b ? sph__vtk_put(f, fl[k].b, m)
+                 : fl[k].i ? sph__vtk_put_int(f, fl[k].i, m)
+                 : plain ? sph__vtk_put(f, fl[k].d, m * 8u)
+                 : sph__vtk_put_strided(f, fl[k].d, (uint64_t)count, nc,
+                                        fl[k].stride ? fl[k].stride : nc,
+                                        fl[k].scale != 0 ? fl[k].scale : 1.0);
+        if (!ok) return 0;
     }
     return 1;
 }

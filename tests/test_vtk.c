@@ -223,6 +223,69 @@ static void test_points(void)
     } else CHECK(!"empty.vtu unreadable");
 }
 
+/* Columns with a stride and a scale, and UInt8 flags: what the file holds
+ * equals the same values copied by hand into plain arrays (the way a
+ * caller had to before), bit for bit; stride 1 scale 1 is the plain path. */
+static void test_columns(void)
+{
+    enum { N = 3000, NS = 7 }; /* more rows than the writer's buffer */
+    static double c[N][NS], col[N], psi[N], p[N], w[N][3], wz[N];
+    static unsigned char flag[N];
+    sph_vtk_field f[5];
+    vtu v;
+    char type[16];
+    int nc, k;
+    uint64_t nb;
+    const char *d;
+    const double rho = 1060.3;
+    for (k = 0; k < N; k++) {
+        int a;
+        for (a = 0; a < NS; a++) c[k][a] = (k + 1.0) / (a + 3.0) * 1e-7;
+        psi[k] = -0.01 * k / 3.0;
+        w[k][0] = k; w[k][1] = -k; w[k][2] = 1.0 / (k + 1);
+        flag[k] = (unsigned char)(k % 3 == 0);
+        col[k] = c[k][4];
+        p[k] = rho * psi[k];
+        wz[k] = w[k][2];
+    }
+    f[0] = sph_vtk_column("c4", c[0] + 4, NS, 0);
+    f[1] = sph_vtk_column("p", psi, 1, rho);
+    f[2] = sph_vtk_column("wz", w[0] + 2, 3, 1);
+    f[3] = sph_vtk_flags("flag", flag);
+    f[4] = sph_vtk_column("psi", psi, 0, 1); /* the plain path */
+    CHECK_EQ_INT(sph_vtk_write_points(DIR "/columns.vtu", N, (const double (*)[3])w, 5, f), SPH_OK);
+    if (!vtu_open(&v, DIR "/columns.vtu")) { CHECK(!"columns.vtu unreadable"); return; }
+    d = vtu_array(&v, "PointData", "c4", type, &nc, &nb);
+    CHECK(d && strcmp(type, "Float64") == 0 && nc == 1 && nb == 8u * N);
+    if (d) CHECK(memcmp(d, col, sizeof col) == 0);
+    d = vtu_array(&v, "PointData", "p", type, &nc, &nb);
+    CHECK(d && strcmp(type, "Float64") == 0 && nc == 1 && nb == 8u * N);
+    if (d) CHECK(memcmp(d, p, sizeof p) == 0);
+    d = vtu_array(&v, "PointData", "wz", type, &nc, &nb);
+    CHECK(d && nb == 8u * N);
+    if (d) CHECK(memcmp(d, wz, sizeof wz) == 0);
+    d = vtu_array(&v, "PointData", "flag", type, &nc, &nb);
+    CHECK(d && strcmp(type, "UInt8") == 0 && nc == 1 && nb == (uint64_t)N);
+    if (d) CHECK(memcmp(d, flag, sizeof flag) == 0);
+    d = vtu_array(&v, "PointData", "psi", type, &nc, &nb);
+    CHECK(d && nb == 8u * N);
+    if (d) CHECK(memcmp(d, psi, sizeof psi) == 0);
+    d = vtu_array(&v, "Cells", "types", type, &nc, &nb);
+    if (d) CHECK(vtu_tail_ok(&v, d, nb));
+    free(v.buf);
+    /* refused before any file is touched: a stride below ncomp, two data
+     * pointers, a non-finite scale */
+    f[0] = sph_vtk_vector("u", w[0]);
+    f[0].stride = 2;
+    CHECK_EQ_INT(sph_vtk_write_points(DIR "/bad_col.vtu", N, (const double (*)[3])w, 1, f), SPH_ERR_ARG);
+    f[0] = sph_vtk_flags("u", flag);
+    f[0].d = psi;
+    CHECK_EQ_INT(sph_vtk_write_points(DIR "/bad_col.vtu", N, (const double (*)[3])w, 1, f), SPH_ERR_ARG);
+    f[0] = sph_vtk_column("u", psi, 1, HUGE_VAL);
+    CHECK_EQ_INT(sph_vtk_write_points(DIR "/bad_col.vtu", N, (const double (*)[3])w, 1, f), SPH_ERR_ARG);
+    CHECK(!exists(DIR "/bad_col.vtu") && !exists(DIR "/bad_col.vtu.tmp"));
+}
+
 static void test_triangles(void)
 {
     /* Unit square split in two, plus an unused node. */
@@ -430,6 +493,7 @@ int main(void)
     remove(DIR "/s2.pvd");
     remove(DIR "/e.vtu");
     test_points();
+    test_columns();
     test_triangles();
     test_series();
     test_errors();

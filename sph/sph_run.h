@@ -1,0 +1,428 @@
+/* sph_run.h - a case on the ISPH solver: the solver parameters every case
+ * shares (range and help declared once, rows of the case's own table), the
+ * solver's init with its messages and the walls file, one call per loop
+ * iteration (the frame due now, the run's end, the step's dt cap at the
+ * next output time, the step, its failure message or the progress line),
+ * the loop's wall clock and CG figures, and the case's arrays freed at the
+ * end. What is left to a case is its geometry, its physics and its own
+ * outputs.
+ *
+ * Needs sph_case.h and sph_isph.h (and what they need) beside it; layer 6
+ * (sph_case.h stays solver-free: a case on another solver uses it alone).
+ * Like sph_case.h it prints (through it) and never exits.
+ *
+ * Use: a complete program (a decaying Taylor-Green box)
+ *     #include "sph/sph_run.h"                 // first: sph_case.h sets _POSIX_C_SOURCE
+ *     int main(int argc, char **argv)
+ *     {
+ *         const double L = 1e-3, U = 1e-3, k = 2 * SPH_KERNEL_PI / L;  // [m], [m/s], [1/m]
+ *         sph_isph_desc d = {0};
+ *         sph_isph s;
+ *         sph_case cs;
+ *         sph_run r = {0};                       // unbound parameters stay 0: not used
+ *         sph_vtk_field f[2];
+ *         int i, nx;
+ *         sph_case_param P[] = {
+ *             SPH_CASE_INT("nx", &nx, 16, 8, 400, "particles across [-]"),
+ *             SPH_RUN_T_END(&r.t_end, 0.02, 10), SPH_RUN_NU(&d.nu, 1e-6),
+ *             SPH_RUN_TOL(&d.ppe_tol, 1e-8), SPH_RUN_FRAMES(&r.frames, 2),
+ *         };
+ *         if (sph_case_args(&cs, "vortex", argc, argv, P, 5)) return cs.status;
+ *         if (sph_run_start(&r, &cs, NULL)) return cs.status;   // out/vortex/, frame clock
+ *         d.dim = 2; d.dx = L / nx; d.hi[0] = d.hi[1] = L; d.periodic[0] = d.periodic[1] = 1;
+ *         if (sph_run_init(&r, &s, &d, nx * nx, NULL)) return sph_run_end(&r, "no run");
+ *         for (i = 0; i < nx * nx; i++) {        // a lattice, the vortices' u
+ *             double *x = s.x[i];
+ *             x[0] = (i % nx + 0.5) * d.dx; x[1] = (i / nx + 0.5) * d.dx;
+ *             s.u[i][0] = U * sin(k * x[0]) * cos(k * x[1]); s.u[i][1] = -U * cos(k * x[0]) * sin(k * x[1]);
+ *         }
+ *         f[0] = sph_vtk_vector("velocity", s.u[0]);
+ *         f[1] = sph_vtk_column("pressure", s.psi, 1, s.d.rho);        // p = rho psi [Pa]
+ *         sph_run_fields(&r, 2, f);
+ *         do {
+ *             // the case's own outputs at s.t (CSV rows on its clocks) go here
+ *         } while (sph_run_step(&r));            // frame, t_end?, dt cap, step, progress
+ *         return sph_run_end(&r, "Umax / exact %.4f, wall time %.2f s",
+ *                            s.umax / (U * exp(-2 * k * k * d.nu * s.t)), sph_run_wall(&r));
+ *     }
+ * A case with its own step (a model, or species between sph_isph_begin and
+ * sph_isph_finish) splits the call around it:
+ *     do { ... } while (sph_run_go(&r) && sph_run_stepped(&r, sph_thrombus_step(&th), th.err.msg));
+ *
+ * Parameters: SPH_RUN_T_END, _NU, _RHO, _TOL, _CFL, _MIRRORS, _MAX_N,
+ * _FRAMES, _H_DX, _ETA2, _SHIFT are rows for the case's sph_case_param
+ * table with the name, range and help of every case, bound to the
+ * variable given (a desc field: &d.nu, &d.ppe_tol; or the run's: &r.t_end,
+ * &r.frames, &r.mirrors, &r.max_n, &r.shift) and the case's default. A
+ * case whose range differs writes its own row under the same name. The
+ * run's fields are used as follows (0 when the case has no such row, so
+ * the sph_run starts zeroed):
+ *   t_end    [s] the run's end (sph_case_start);
+ *   frames   a frame clock of interval t_end / frames (0: no frames);
+ *   mirrors  [-] desc.mirror_cap = ceil(mirrors n) when the desc has none,
+ *            and "raise mirrors=" after a capacity failure;
+ *   shift    the choice xu|lind|none into desc.shift (xu leaves it);
+ *   max_n    [-] for the case's sph_case_check_size.
+ *
+ * Files: sph_run_start adds walls.vtu to the case's outputs; sph_run_init
+ * writes it when the desc has 3D walls (desc.mesh). Frames hold s.n
+ * points at s.x with the fields of sph_run_fields (pointers into arrays
+ * that stay put: the solver's, and the case's attached ones).
+ *
+ * The loop: sph_run_go writes the frame due at s.t, returns 0 at t_end or
+ * once c.status is set, else caps the coming step's dt at the next output
+ * time (sph_isph_limit_dt, "output time") and returns 1; sph_run_stepped
+ * takes the step's status and message: a failure is reported (exit status
+ * 1, "raise mirrors=" where the case has mirrors) and returns 0, else the
+ * CG iterations are counted and the progress line printed. sph_run_step
+ * is both around sph_isph_step. The case's own outputs go in the loop body
+ * before the call, so they see every step's state and t_end's; an output
+ * tied to the frame's number asks sph_run_frame_due first.
+ *
+ * Memory: sph_run_alloc (calloc, "out of memory" through sph_case_fail)
+ * and sph_run_keep (an array the case got elsewhere, e.g. a fill's) hold
+ * up to SPH_RUN_MAX_ARRAYS arrays; sph_run_end frees them and the solver
+ * (the case frees its meshes and models). Nothing else is allocated.
+ *
+ * The calls, in order: sph_case_args (the case's table with these rows),
+ *   sph_run_start, sph_run_init, sph_run_alloc / _keep, sph_run_fields,
+ *   then the loop (sph_run_step, or sph_run_go and sph_run_stepped;
+ *   sph_run_frame_due), sph_run_wall, sph_run_end.
+ *
+ * Configuration macros:
+ *   SPH_RUN_MAX_FIELDS  fields a frame can hold (default 16)
+ *   SPH_RUN_MAX_ARRAYS  arrays the run frees at the end (default 16)
+ *
+ * History: 2026-12 first version (the loop tail, init, parameters, walls,
+ * wall clock and arrays the examples repeated).
+ */
+#ifndef SPH_RUN_H
+#define SPH_RUN_H
+
+#ifndef SPH_CASE_H
+#include "sph_case.h"
+#endif
+#ifndef SPH_ISPH_H
+#include "sph_isph.h"
+#endif
+#if !defined(SPH_CASE_H) || !defined(SPH_ISPH_H)
+#error "sph_run.h needs sph_case.h and sph_isph.h (and what they need)"
+#endif
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef SPH_RUN_MAX_FIELDS
+#define SPH_RUN_MAX_FIELDS 16
+#endif
+#ifndef SPH_RUN_MAX_ARRAYS
+#define SPH_RUN_MAX_ARRAYS 16
+#endif
+#ifndef SPH_RUN_MAX_CSV
+#define SPH_RUN_MAX_CSV 4
+#endif
+
+/* The shared rows: name, range and help here, variable and default the case's. */
+#define SPH_RUN_T_END(var, def, hi) SPH_CASE_REAL("t_end", var, def, 0, hi, SPH_CASE_OPEN_LO, "simulated time [s]")
+#define SPH_RUN_NU(var, def) SPH_CASE_REAL("nu", var, def, 0, 1, SPH_CASE_OPEN_LO, "kinematic viscosity [m^2/s]")
+#define SPH_RUN_RHO(var, def) SPH_CASE_REAL("rho", var, def, 0, 1e5, SPH_CASE_OPEN_LO, "density [kg/m^3]")
+#define SPH_RUN_TOL(var, def) SPH_CASE_REAL("tol", var, def, 0, 1e-2, SPH_CASE_OPEN_LO, "PPE relative residual [-]")
+#define SPH_RUN_CFL(var, def) SPH_CASE_REAL("cfl", var, def, 0, 1, SPH_CASE_OPEN_LO, "Umax dt / dx [-]")
+#define SPH_RUN_MIRRORS(var, def) \
+    SPH_CASE_REAL("mirrors", var, def, 0.5, 50, 0, "mirror capacity per fluid particle [-]")
+#define SPH_RUN_MAX_N(var, def) SPH_CASE_REAL("max_n", var, def, 1, 1e9, 0, "largest particle count to run [-]")
+#define SPH_RUN_FRAMES(var, def) SPH_CASE_INT("frames", var, def, 0, 1000, "VTK frames after the initial one [-]")
+#define SPH_RUN_H_DX(var, def) SPH_CASE_REAL("h_dx", var, def, 1.1, 2.0, 0, "smoothing length / spacing [-]")
+#define SPH_RUN_ETA2(var) \
+    SPH_CASE_REAL("eta2", var, 0.01, 0, 1, SPH_CASE_OPEN_LO, "eta^2 / h^2 of the Laplacian [-]")
+#define SPH_RUN_SHIFT(var) \
+    SPH_CASE_CHOICE("shift", var, 0, "xu|lind|none", "particle shifting: Xu, Lind (Fickian), none")
+
+typedef struct sph_run {
+    /* the shared parameters the case binds (0: not a parameter of the case) */
+    double t_end;     /* [s] */
+    int frames;       /* frames after the initial one */
+    double mirrors;   /* [-] mirror capacity per fluid particle */
+    double max_n;     /* [-] largest particle count to run */
+    int shift;        /* 0 xu, 1 lind, 2 none */
+    /* the case's walls, built into one of them after sph_run_start */
+    sph_mesh mesh;     /* 3D triangles */
+    sph_mesh2d mesh2d; /* 2D segments */
+    /* set by the calls */
+    sph_case *c;
+    sph_isph *s;      /* after sph_run_init */
+    int clock;        /* the frame clock (-1: none) */
+    int nf;
+    sph_vtk_field f[SPH_RUN_MAX_FIELDS];
+    int narr;
+    void *arr[SPH_RUN_MAX_ARRAYS];
+    int ncsv;
+    sph_case_csv csv[SPH_RUN_MAX_CSV];
+    int csv_clock[SPH_RUN_MAX_CSV]; /* -1: every step */
+    int looping, stopped;
+    double t0, wall;  /* [s] clock at the loop's start, its length once stopped */
+    long cg_sum;      /* CG iterations over the steps taken */
+    int cg_max;       /* the most of one step */
+} sph_run;
+
+/* Binds the run to the case after sph_case_args and starts it: the output
+ * folder (sph_case_start with t_end, outputs and walls.vtu), the frame
+ * clock. 0, or nonzero with c.status set. */
+static inline int sph_run_start(sph_run *r, sph_case *c, const char *outputs)
+{
+    char pats[256];
+    r->c = c;
+    r->s = NULL;
+    r->nf = r->narr = r->ncsv = r->looping = r->stopped = 0;
+    sph_mesh_init(&r->mesh);
+    sph_mesh2d_init(&r->mesh2d);
+    r->t0 = r->wall = 0;
+    r->cg_sum = 0;
+    r->cg_max = 0;
+    snprintf(pats, sizeof pats, "%s%swalls.vtu", outputs ? outputs : "", outputs ? "|" : "");
+    if (sph_case_start(c, r->t_end, pats)) return 1;
+    r->clock = r->frames > 0 ? sph_case_every(c, r->t_end / r->frames) : -1;
+    return 0;
+}
+
+/* 0 when st is SPH_OK; else the failure of a solver call (or a model's:
+ * its init) with its message reported, "raise mirrors=" after a capacity
+ * failure where the case has mirrors, and 1 (c.status = 1). */
+static inline int sph_run_check(sph_run *r, int st, const char *msg)
+{
+    if (st == SPH_OK) return 0;
+    sph_case_solver_failed(r->c, st, msg, r->mirrors > 0 ? "mirrors=" : NULL);
+    return 1;
+}
+
+/* The solver on d for n particles: desc.mirror_cap and desc.shift from the
+ * run's parameters (above), the run's walls (r.mesh, r.mesh2d, when built
+ * and the desc has none), sph_isph_init, x0 (n rows [m], NULL: the case
+ * fills s.x) copied into s.x, and walls.vtu written for 3D walls. 0, or 1
+ * with the failure reported (c.status = 1). */
+static inline int sph_run_init(sph_run *r, sph_isph *s, sph_isph_desc *d, int n, double (*x0)[3])
+{
+    if (r->mirrors > 0 && d->mirror_cap == 0) d->mirror_cap = (int)ceil(r->mirrors * n);
+    if (r->shift) d->shift = r->shift == 2 ? SPH_ISPH_SHIFT_NONE : SPH_ISPH_SHIFT_LIND;
+    if (!d->mesh && !d->mesh2d && r->mesh.nt > 0) d->mesh = &r->mesh;
+    if (!d->mesh && !d->mesh2d && r->mesh2d.ns > 0) d->mesh2d = &r->mesh2d;
+    if (sph_run_check(r, sph_isph_init(s, d, n), s->err.msg)) return 1;
+    r->s = s;
+    if (x0) memcpy(s->x, x0, (size_t)n * sizeof *x0);
+    if (d->mesh && sph_case_walls(r->c, "walls.vtu", d->mesh->nn, (const double (*)[3])d->mesh->x,
+                                  d->mesh->nt, (const int (*)[3])d->mesh->tri))
+        return 1;
+    return 0;
+}
+
+/* Takes p (an array the case got elsewhere, e.g. a fill's; NULL: nothing)
+ * into the run's list, freed by sph_run_end; returns p. A full list frees
+ * p, sets "out of memory" (c.status = 1) and returns NULL. */
+static inline void *sph_run_keep(sph_run *r, void *p)
+{
+    if (!p || r->narr < SPH_RUN_MAX_ARRAYS) return p ? r->arr[r->narr++] = p : NULL;
+    free(p);
+    sph_case_fail(r->c, SPH_ERR_NOMEM, "out of memory: more than SPH_RUN_MAX_ARRAYS arrays");
+    return NULL;
+}
+
+/* n zeroed elements of size bytes, freed by sph_run_end; NULL (with
+ * "out of memory", c.status = 1) when calloc fails. */
+static inline void *sph_run_alloc(sph_run *r, size_t n, size_t size)
+{
+    void *p = calloc(n ? n : 1, size);
+    if (!p && !r->c->status) sph_case_fail(r->c, SPH_ERR_NOMEM, "out of memory");
+    return sph_run_keep(r, p);
+}
+
+/* sph_isph_attach (arr: the case's per-particle rows of elem bytes, which
+ * then follow the open boundaries' removals and insertions; inflow: a new
+ * particle's row) with its failure reported. 0, or 1 (c.status set; also
+ * when an earlier call of the case failed, so one test covers them). */
+static inline int sph_run_attach(sph_run *r, void *arr, size_t elem, const void *inflow)
+{
+    int st;
+    if (r->c->status) return 1;
+    if ((st = sph_isph_attach(r->s, arr, elem, inflow)) == SPH_OK) return 0;
+    sph_case_solver_failed(r->c, st, r->s->err.msg, NULL);
+    return 1;
+}
+
+/* [m^2] the summed area of the solver's velocity inlets (open boundaries;
+ * 0: none): a face accessor over s.op's ports, for a case's flow rate. */
+static inline double sph_run_inlet_area(const sph_isph *s)
+{
+    double a = 0;
+    int k;
+    for (k = 0; s->open && k < s->op.nport; k++)
+        if (s->op.port[k].cond == SPH_MESH_INLET) a += s->op.port[k].area;
+    return a;
+}
+
+/* Adds fields to every frame (copied; at most SPH_RUN_MAX_FIELDS). 0, or
+ * SPH_ERR_CAPACITY with c.status = 1. */
+static inline int sph_run_fields(sph_run *r, int nf, const sph_vtk_field *f)
+{
+    if (nf < 0 || r->nf + nf > SPH_RUN_MAX_FIELDS)
+        return sph_case_fail(r->c, SPH_ERR_CAPACITY, "%d frame fields, more than SPH_RUN_MAX_FIELDS",
+                             r->nf + nf);
+    memcpy(r->f + r->nf, f, (size_t)nf * sizeof *f);
+    r->nf += nf;
+    return SPH_OK;
+}
+
+static inline int sph__run_open(sph_run *r, const char *file, const char *header, int atomic, double interval)
+{
+    int k = r->ncsv;
+    sph_case_csv w; /* opened here, then copied: the struct holds a descriptor or a FILE * and names */
+    if (k >= SPH_RUN_MAX_CSV)
+        return sph_case_fail(r->c, SPH_ERR_CAPACITY, "%s: more than SPH_RUN_MAX_CSV files", file), -1;
+    if (sph_case_csv_open(r->c, &w, file, header, atomic)) {
+        sph_case_csv_close(r->c, &w);
+        return -1;
+    }
+    r->csv[k] = w;
+    r->csv_clock[k] = interval > 0 ? sph_case_every(r->c, interval) : -1;
+    if (interval > 0 && r->csv_clock[k] < 0)
+        return sph_case_fail(r->c, SPH_ERR_CAPACITY, "%s: more than SPH_CASE_MAX_CLOCKS", file), -1;
+    return r->ncsv++;
+}
+
+/* A stream CSV (sph_case_csv_open, rows whole) with its header line and
+ * its own clock of the given interval [s] (<= 0: a row every step);
+ * returns its id for sph_run_due and sph_run_row, or -1 (c.status set).
+ * sph_run_end closes it. */
+static inline int sph_run_csv(sph_run *r, const char *file, const char *header, double interval)
+{
+    return sph__run_open(r, file, header, 0, interval);
+}
+
+/* A table written whole (sph_case_csv_open atomic: <file>.tmp, renamed
+ * over <file> by sph_run_end, so a failed run leaves the earlier file):
+ * its header, then the rows of sph_run_row. Its id, or -1 (c.status). */
+static inline int sph_run_table(sph_run *r, const char *file, const char *header)
+{
+    return sph__run_open(r, file, header, 1, 0);
+}
+
+/* 1 (once per output time) when CSV id's row is due at s.t. */
+static inline int sph_run_due(sph_run *r, int id)
+{
+    if (id < 0 || id >= r->ncsv || r->c->status) return 0;
+    return r->csv_clock[id] < 0 || sph_case_due(r->c, r->csv_clock[id], r->s->t);
+}
+
+/* Appends one row to CSV id, printf-style (the format ends with '\n'). */
+static inline int sph_run_row(sph_run *r, int id, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+static inline int sph_run_row(sph_run *r, int id, const char *fmt, ...)
+{
+    char row[8192];
+    int m;
+    va_list ap;
+    if (id < 0 || id >= r->ncsv) return SPH_ERR_ARG;
+    va_start(ap, fmt);
+    m = vsnprintf(row, sizeof row, fmt, ap);
+    va_end(ap);
+    if (m < 0 || (size_t)m >= sizeof row)
+        return sph_case_fail(r->c, SPH_ERR_IO, "%s: a row longer than %d bytes", r->csv[id].path, (int)sizeof row);
+    return sph_case_csv_row(r->c, &r->csv[id], "%s", row);
+}
+
+/* Adds one field to every frame (at most SPH_RUN_MAX_FIELDS). */
+static inline int sph_run_field(sph_run *r, sph_vtk_field f)
+{
+    return sph_run_fields(r, 1, &f);
+}
+
+static inline int sph__run_stop(sph_run *r)
+{
+    if (!r->stopped) r->wall = sph_case_clock() - r->t0;
+    r->stopped = 1;
+    return 0;
+}
+
+/* 1 when a frame is due at s.t (the next sph_run_go writes it, numbered
+ * c.frame). */
+static inline int sph_run_frame_due(const sph_run *r)
+{
+    return !r->c->status && sph_case_is_due(r->c, r->clock, r->s->t);
+}
+
+/* Before a step: the frame due at s.t; 0 at t_end or after a failure
+ * (c.status); else this step's dt capped at the next output time, 1. */
+static inline int sph_run_go(sph_run *r)
+{
+    sph_case *c = r->c;
+    sph_isph *s = r->s;
+    if (!r->looping) r->t0 = sph_case_clock();
+    r->looping = 1;
+    if (r->stopped) return 0;
+    if (!c->status && sph_case_due(c, r->clock, s->t))
+        sph_case_frame(c, s->t, s->n, (const double (*)[3])s->x, r->nf, r->f);
+    if (c->status || sph_case_done(c, s->t)) return sph__run_stop(r);
+    sph_isph_limit_dt(s, sph_case_dt_cap(c, s->t, s->dt), "output time");
+    return 1;
+}
+
+/* After a step with status st and message msg: a failure reported (0);
+ * else the CG figures and the progress line (1). */
+static inline int sph_run_stepped(sph_run *r, int st, const char *msg)
+{
+    sph_isph *s = r->s;
+    if (sph_run_check(r, st, msg)) return sph__run_stop(r);
+    r->cg_sum += s->ppe_iter;
+    if (s->ppe_iter > r->cg_max) r->cg_max = s->ppe_iter;
+    sph_case_progress(r->c, s->step, s->t, s->dt, s->ppe_iter);
+    return 1;
+}
+
+/* One iteration on the plain solver: sph_run_go, sph_isph_step,
+ * sph_run_stepped. 1 to go on. */
+static inline int sph_run_step(sph_run *r)
+{
+    return sph_run_go(r) && sph_run_stepped(r, sph_isph_step(r->s), r->s->err.msg);
+}
+
+/* [s] the loop's wall time: from the first sph_run_go to its stop (so far,
+ * while it runs; 0 before). */
+static inline double sph_run_wall(const sph_run *r)
+{
+    return !r->looping ? 0 : r->stopped ? r->wall : sph_case_clock() - r->t0;
+}
+
+/* Ends the run: the summary printf-style (sph_case_end: "(ok)" or
+ * "(failed)"), then the run's arrays and the solver freed. Returns the
+ * exit status. */
+static inline int sph_run_end(sph_run *r, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+static inline int sph_run_end(sph_run *r, const char *fmt, ...)
+{
+    char line[1024];
+    int st, k;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(line, sizeof line, fmt, ap);
+    va_end(ap);
+    for (k = 0; k < r->ncsv; k++) sph_case_csv_close(r->c, &r->csv[k]);
+    r->ncsv = 0;
+    st = sph_case_end(r->c, SPH_OK, "%s", line);
+    for (k = 0; k < r->narr; k++) free(r->arr[k]);
+    r->narr = 0;
+    if (r->s) sph_isph_free(r->s);
+    r->s = NULL;
+    sph_mesh_free(&r->mesh);
+    sph_mesh2d_free(&r->mesh2d);
+    return st;
+}
+
+#endif /* SPH_RUN_H */
