@@ -7,9 +7,10 @@
  * end. What is left to a case is its geometry, its physics and its own
  * outputs.
  *
- * Needs sph_case.h and sph_isph.h (and what they need) beside it; layer 6
- * (sph_case.h stays solver-free: a case on another solver uses it alone).
- * Like sph_case.h it prints (through it) and never exits.
+ * Needs sph_case.h and sph_isph.h (and what they need) beside it: the case
+ * layer (5), on top of sph_case.h, which stays solver-free (a case on
+ * another solver uses it alone). Like sph_case.h it prints (through it)
+ * and never exits; it keeps no globals and allocates only what it says.
  *
  * Use: a complete program (a decaying Taylor-Green box)
  *     #include "sph/sph_run.h"                 // first: sph_case.h sets _POSIX_C_SOURCE
@@ -64,37 +65,57 @@
  *   shift    the choice xu|lind|none into desc.shift (xu leaves it);
  *   max_n    [-] for the case's sph_case_check_size.
  *
- * Files: sph_run_start adds walls.vtu to the case's outputs; sph_run_init
- * writes it when the desc has 3D walls (desc.mesh). Frames hold s.n
- * points at s.x with the fields of sph_run_fields (pointers into arrays
- * that stay put: the solver's, and the case's attached ones).
+ * Walls: the case builds them into r.mesh (3D triangles) or r.mesh2d (2D
+ * segments) after sph_run_start; sph_run_init hands them to the solver
+ * (unless the desc already has walls) and writes walls.vtu for 3D walls;
+ * sph_run_end frees them.
+ *
+ * Files: sph_run_start adds walls.vtu to the case's outputs (the files its
+ * start removes from an earlier run). Frames hold s.n points at s.x with
+ * the fields of sph_run_field / _fields (pointers into arrays that stay
+ * put: the solver's, and the case's attached ones; a column of a table or
+ * a scaled field through sph_vtk_column, flags through sph_vtk_flags).
+ * sph_run_csv opens a stream CSV with its own clock (rows whole, as
+ * sph_case.h writes them), sph_run_table a table written whole at the end;
+ * sph_run_row appends to either, sph_run_end closes them before the
+ * summary, so a failed close fails the run.
  *
  * The loop: sph_run_go writes the frame due at s.t, returns 0 at t_end or
  * once c.status is set, else caps the coming step's dt at the next output
  * time (sph_isph_limit_dt, "output time") and returns 1; sph_run_stepped
  * takes the step's status and message: a failure is reported (exit status
- * 1, "raise mirrors=" where the case has mirrors) and returns 0, else the
- * CG iterations are counted and the progress line printed. sph_run_step
- * is both around sph_isph_step. The case's own outputs go in the loop body
- * before the call, so they see every step's state and t_end's; an output
- * tied to the frame's number asks sph_run_frame_due first.
+ * 1, "raise mirrors=" where the case has mirrors: sph_run_check, also for
+ * a model's init) and returns 0, else the CG iterations are counted
+ * (r.cg_sum, r.cg_max) and the progress line printed. sph_run_step is both
+ * around sph_isph_step. The case's own outputs go in the loop body before
+ * the call, so they see the state at t = 0, after every step and at t_end;
+ * an output tied to the frame's number asks sph_run_frame_due first. The
+ * loop lands on t_end and on every output time (sph_case_dt_cap).
  *
  * Memory: sph_run_alloc (calloc, "out of memory" through sph_case_fail)
  * and sph_run_keep (an array the case got elsewhere, e.g. a fill's) hold
- * up to SPH_RUN_MAX_ARRAYS arrays; sph_run_end frees them and the solver
- * (the case frees its meshes and models). Nothing else is allocated.
+ * up to SPH_RUN_MAX_ARRAYS arrays; sph_run_end frees them, the walls and
+ * the solver (the case frees its models). Nothing else is allocated.
+ *
+ * Face accessors (public fields of sph_isph read, nothing written):
+ * sph_run_inlet_area (the velocity inlets' area, s.op's ports). Also
+ * sph_run_attach: sph_isph_attach with its failure reported.
  *
  * The calls, in order: sph_case_args (the case's table with these rows),
- *   sph_run_start, sph_run_init, sph_run_alloc / _keep, sph_run_fields,
- *   then the loop (sph_run_step, or sph_run_go and sph_run_stepped;
- *   sph_run_frame_due), sph_run_wall, sph_run_end.
+ *   sph_run_start, the walls into r.mesh / r.mesh2d, sph_run_init,
+ *   sph_run_alloc / _keep / _attach, sph_run_field(s), sph_run_csv, then
+ *   the loop (sph_run_step, or sph_run_go and sph_run_stepped;
+ *   sph_run_due, sph_run_row, sph_run_frame_due), sph_run_table,
+ *   sph_run_wall, sph_run_end.
  *
  * Configuration macros:
  *   SPH_RUN_MAX_FIELDS  fields a frame can hold (default 16)
  *   SPH_RUN_MAX_ARRAYS  arrays the run frees at the end (default 16)
+ *   SPH_RUN_MAX_CSV     CSVs and tables of a run (default 4)
  *
- * History: 2026-12 first version (the loop tail, init, parameters, walls,
- * wall clock and arrays the examples repeated).
+ * History: 2026-12 first version (what the examples repeated: the loop's
+ * tail, the solver's init and its messages, the shared parameters, walls,
+ * CSVs on clocks, the wall clock, the arrays freed at the end).
  */
 #ifndef SPH_RUN_H
 #define SPH_RUN_H

@@ -18,10 +18,17 @@
  *     times enumerated independently (k * interval and t_end), for a table
  *     of t_end, intervals and solver dt, with no step below half the
  *     smaller of dt and the interval; and a real Poiseuille run with
- *     t_end=1e-4 ends at 1e-4 (its last error.csv row and its summary).
+ *     t_end=1e-4 ends at 1e-4 (its last error.csv row and its summary);
+ *   - sph_run.h: the shared parameter rows refused by name out of their
+ *     ranges (and absent where a case has no such row); a run on the solver
+ *     whose frames, stream CSV and every-step CSV land on the output times
+ *     enumerated independently and on t_end, with sph_run_frame_due
+ *     announcing each frame and the table written whole at the end; the
+ *     failure message ("raise mirrors=" only where the case has mirrors);
+ *     an allocation failure reported; sph_case_auto.
  */
 #define _POSIX_C_SOURCE 200112L
-#include "sph/sph_case.h"
+#include "sph/sph_run.h"
 #include "tests/check.h"
 #include <signal.h>
 #include <sys/resource.h>
@@ -104,6 +111,18 @@ static const bad_line BAD[] = {
     {"injury_pipe", "model=thrombus act_dist=0.001", "act_dist"}, {"injury_pipe", "model=7", "model"},
     {"injury_pipe", "model=1", "model"}, {"injury_pipe", "model=viscous amp=10", "amp"},
     {"injury_pipe", "dx=1e-5", "dx"}, {"injury_pipe", "t_end=0", "t_end"},
+    /* the shared rows of sph_run.h: each case's range kept */
+    {"injury_pipe", "mirrors=0.4", "mirrors"}, {"pipe_tracer", "mirrors=51", "mirrors"},
+    {"pipe_tracer", "max_n=0", "max_n"}, {"injury_pipe", "max_n=2e9", "max_n"},
+    {"taylor_green", "frames=1001", "frames"}, {"injury_pipe", "frames=2.5", "frames"},
+    {"pipe_tracer", "nu=2", "nu"}, {"injury_pipe", "nu=0", "nu"}, {"poiseuille", "nu=0", "nu"},
+    {"pipe_tracer", "rho=2e5", "rho"}, {"taylor_green", "t_end=1001", "t_end"},
+    {"injury_pipe", "t_end=101", "t_end"}, {"poiseuille", "t_end=2e6", "t_end"},
+    {"taylor_green", "tol=0.1", "tol"}, {"pipe_tracer", "cfl=1.5", "cfl"},
+    {"poiseuille", "h_dx=2.1", "h_dx"}, {"taylor_green", "eta2=0", "eta2"},
+    {"taylor_green", "shift=fick", "shift"}, {"poiseuille", "dim=3 mirrors=0.1", "mirrors"},
+    {"injury_pipe", "tol=1e-6", "tol"}, {"injury_pipe", "cfl=0.2", "cfl"}, /* rows it has not */
+    {"taylor_green", "mirrors=2", "mirrors"}, {"poiseuille", "rho=1000", "rho"},
 };
 
 static void examples_args(void)
@@ -416,6 +435,138 @@ static void poiseuille_run(void)
     (void)last;
 }
 
+/* ---- sph_run.h --------------------------------------------------------------- */
+
+/* A 2D periodic box of decaying Taylor-Green vortices on the solver: its
+ * frames, a stream CSV on a clock, an every-step CSV and an end table. */
+static void run_loop(void)
+{
+    const double L = 1e-3, U = 1e-3, k = 2 * SPH_KERNEL_PI / L, iv = 7e-4; /* [m], [m/s], [1/m], [s] */
+    static char buf[1 << 17];
+    sph_isph_desc d = {0};
+    sph_isph s;
+    sph_case cs;
+    sph_run r = {0};
+    char *argv[3] = {(char *)"loop", (char *)"out=" DIR "/loop", (char *)"t_end=0.005"};
+    sph_case_param P[] = {
+        SPH_RUN_T_END(&r.t_end, 0.01, 10), SPH_RUN_NU(&d.nu, 1e-6), SPH_RUN_FRAMES(&r.frames, 3),
+    };
+    int i, nx = 12, ck, ce, kt, announced = 0, rows = 0, nt;
+    double t_prev = -1, minstep = HUGE_VAL;
+    CHECK_EQ_INT(sph_case_args(&cs, "loop", 3, argv, P, 3), 0);
+    capture_begin();
+    CHECK_EQ_INT(sph_run_start(&r, &cs, "times.csv|steps.csv|end.csv"), 0);
+    d.dim = 2; d.dx = L / nx; d.hi[0] = d.hi[1] = L; d.periodic[0] = d.periodic[1] = 1;
+    CHECK_EQ_INT(sph_run_init(&r, &s, &d, nx * nx, NULL), 0);
+    for (i = 0; i < nx * nx; i++) {
+        double *x = s.x[i];
+        x[0] = (i % nx + 0.5) * d.dx; x[1] = (i / nx + 0.5) * d.dx;
+        s.u[i][0] = U * sin(k * x[0]) * cos(k * x[1]); s.u[i][1] = -U * cos(k * x[0]) * sin(k * x[1]);
+    }
+    CHECK_EQ_INT(sph_run_field(&r, sph_vtk_vector("velocity", s.u[0])), SPH_OK);
+    ck = sph_run_csv(&r, "times.csv", "t\n", iv);
+    ce = sph_run_csv(&r, "steps.csv", "t\n", 0);
+    CHECK(ck >= 0 && ce >= 0);
+    do {
+        if (sph_run_due(&r, ck)) sph_run_row(&r, ck, "%.17g\n", s.t);
+        if (sph_run_due(&r, ce)) sph_run_row(&r, ce, "%.17g\n", s.t);
+        if (sph_run_frame_due(&r)) announced++;
+        if (t_prev >= 0 && s.t - t_prev < minstep && !sph_case_done(&cs, s.t)) minstep = s.t - t_prev;
+        t_prev = s.t;
+        rows++;
+    } while (sph_run_step(&r));
+    kt = sph_run_table(&r, "end.csv", "i,u\n");
+    for (i = 0; i < 3; i++) sph_run_row(&r, kt, "%d,%.17g\n", i, s.u[i][0]);
+    CHECK(fabs(s.t - 0.005) <= 1e-12 * 0.005);  /* t_end reached, not passed */
+    CHECK(r.cg_sum >= s.step && r.cg_max > 0);
+    CHECK(sph_run_wall(&r) > 0);
+    nt = (int)s.step;
+    CHECK_EQ_INT(sph_run_end(&r, "loop"), 0);
+    capture_end();
+    /* frames: at k t_end / 3 and t_end, each announced by sph_run_frame_due */
+    CHECK_EQ_INT(announced, 4);
+    CHECK(slurp(DIR "/loop/loop.pvd", buf, sizeof buf) > 0);
+    {
+        char *ts = strstr(buf, "timestep=\"");
+        int j = 0;
+        for (; ts; ts = strstr(ts + 10, "timestep=\""), j++)
+            if (j > 3 || fabs(strtod(ts + 10, NULL) - 0.005 * j / 3) > 1e-12 * 0.005) {
+                printf("run loop: frame %d at %.17g\n", j, strtod(ts + 10, NULL));
+                CHECK(0);
+            }
+        CHECK_EQ_INT(j, 4);
+    }
+    /* the clock's CSV: k iv below t_end, then t_end (enumerated here) */
+    CHECK(slurp(DIR "/loop/times.csv", buf, sizeof buf) > 0);
+    {
+        char *line = strchr(buf, '\n');
+        int j = 0, want = 0;
+        while (want * iv < 0.005 * (1 - 1e-12)) want++;
+        for (; line && line[1]; line = strchr(line + 1, '\n'), j++) {
+            double t = strtod(line + 1, NULL), w = j < want ? j * iv : 0.005;
+            if (fabs(t - w) > 1e-12 * 0.005) {
+                printf("run loop: times.csv row %d at %.17g, want %.17g\n", j, t, w);
+                CHECK(0);
+            }
+        }
+        CHECK_EQ_INT(j, want + 1);
+    }
+    /* the every-step CSV: a row at t = 0 and after every step; the loop body ran as often */
+    CHECK(slurp(DIR "/loop/steps.csv", buf, sizeof buf) > 0);
+    {
+        int lines = 0;
+        char *c;
+        for (c = buf; *c; c++) lines += *c == '\n';
+        CHECK_EQ_INT(lines - 1, nt + 1);
+        CHECK_EQ_INT(rows, nt + 1);
+    }
+    CHECK(minstep > 0 && minstep < HUGE_VAL); /* steps were taken, none of zero length */
+    CHECK(slurp(DIR "/loop/end.csv", buf, sizeof buf) > 0 && !strncmp(buf, "i,u\n0,", 6));
+    CHECK(!exists(DIR "/loop/end.csv.tmp"));
+    CHECK(exists(DIR "/loop/frame_0003.vtu") && !exists(DIR "/loop/frame_0004.vtu"));
+}
+
+/* The failure messages, an allocation failure, sph_case_auto. */
+static void run_failures(void)
+{
+    sph_case cs;
+    sph_run r = {0};
+    double a = 0, b = 0;
+    volatile size_t huge = (size_t)-1 / 4; /* times 16 bytes: more than any calloc gives */
+    const char *msg;
+    char *argv[3] = {(char *)"f", (char *)"out=" DIR "/runfail", (char *)"b=3"};
+    sph_case_param P[] = {
+        SPH_CASE_REAL("a", &a, 0, 0, 10, SPH_CASE_AUTO | SPH_CASE_OPEN_LO, "a [-]"),
+        SPH_CASE_REAL("b", &b, 0, 0, 10, SPH_CASE_AUTO | SPH_CASE_OPEN_LO, "b [-]"),
+        SPH_RUN_T_END(&r.t_end, 1, 10), SPH_RUN_MIRRORS(&r.mirrors, 2),
+    };
+    CHECK_EQ_INT(sph_case_args(&cs, "runfail", 3, argv, P, 4), 0);
+    sph_case_auto(&cs, "a", 7);
+    sph_case_auto(&cs, "b", 7);
+    CHECK(a == 7 && b == 3); /* 0 resolved, a given value kept */
+    capture_begin();
+    CHECK_EQ_INT(sph_run_start(&r, &cs, NULL), 0);
+    CHECK(sph_run_alloc(&r, huge, 16) == NULL); /* calloc refuses: reported */
+    msg = capture_end();
+    CHECK_EQ_INT(cs.status, 1);
+    CHECK(strstr(msg, "runfail: out of memory") != NULL);
+    cs.status = 0;
+    cs.reason[0] = 0;
+    capture_begin();
+    CHECK_EQ_INT(sph_run_check(&r, SPH_ERR_CAPACITY, "mirrors full"), 1);
+    msg = capture_end();
+    CHECK(strstr(msg, "mirrors full") && strstr(msg, "raise mirrors="));
+    r.mirrors = 0; /* a case without the row: no advice to raise it */
+    capture_begin();
+    CHECK_EQ_INT(sph_run_check(&r, SPH_ERR_CAPACITY, "mirrors full"), 1);
+    msg = capture_end();
+    CHECK(strstr(msg, "mirrors full") && !strstr(msg, "raise"));
+    CHECK_EQ_INT(sph_run_check(&r, SPH_OK, "fine"), 0);
+    capture_begin();
+    CHECK_EQ_INT(sph_run_end(&r, "no run"), 1);
+    capture_end();
+}
+
 int main(void)
 {
     system("rm -rf " DIR);
@@ -426,5 +577,7 @@ int main(void)
     csv_kill();
     examples_args();
     poiseuille_run();
+    run_loop();
+    run_failures();
     return CHECK_DONE();
 }
