@@ -88,7 +88,7 @@ int main(int argc, char **argv)
     d.dim = f.dim; d.dx = dx; d.nu = f.nu; d.g[0] = f.g; d.hi[0] = nx * dx; d.periodic[0] = 1;
     d.u_blowup = 100 * exact(&f, f.dim == 2 ? 0.5 * f.H : 0, HUGE_VAL, 0);
     if (f.dim == 2) r.mirrors = 0; /* 2D: the solver's default capacity */
-    if (sph_case_phase_end(&cs, st, "walls") || cs.status || sph_run_init(&r, &s, &d, n, x0))
+    if (sph_case_phase_end(&cs, st, "walls") || sph_run_init(&r, &s, &d, n, x0))
         return sph_run_end(&r, "no run");
     sph_run_field(&r, sph_vtk_vector("velocity", s.u[0]));
     sph_run_field(&r, sph_vtk_scalar("psi", s.psi));

@@ -223,9 +223,11 @@ static inline int sph_run_check(sph_run *r, int st, const char *msg)
  * run's parameters (above), the run's walls (r.mesh, r.mesh2d, when built
  * and the desc has none), sph_isph_init, x0 (n rows [m], NULL: the case
  * fills s.x) copied into s.x, and walls.vtu written for 3D walls. 0, or 1
- * with the failure reported (c.status = 1). */
+ * with the failure reported (c.status = 1; also at once when c.status is
+ * already set). */
 static inline int sph_run_init(sph_run *r, sph_isph *s, sph_isph_desc *d, int n, double (*x0)[3])
 {
+    if (r->c->status) return 1; /* an earlier call of the case failed (an allocation, a fill) */
     if (r->mirrors > 0 && d->mirror_cap == 0) d->mirror_cap = (int)ceil(r->mirrors * n);
     if (r->shift) d->shift = r->shift == 2 ? SPH_ISPH_SHIFT_NONE : SPH_ISPH_SHIFT_LIND;
     if (!d->mesh && !d->mesh2d && r->mesh.nt > 0) d->mesh = &r->mesh;

@@ -24,7 +24,8 @@
  *     whose frames, stream CSV and every-step CSV land on the output times
  *     enumerated independently and on t_end, with sph_run_frame_due
  *     announcing each frame and the table written whole at the end; the
- *     failure message ("raise mirrors=" only where the case has mirrors);
+ *     failure message ("raise mirrors=" only where the case has mirrors,
+ *     and from a pipe too coarse for its mirror capacity);
  *     an allocation failure reported; sph_case_auto.
  */
 #define _POSIX_C_SOURCE 200112L
@@ -534,6 +535,7 @@ static void run_failures(void)
     double a = 0, b = 0;
     volatile size_t huge = (size_t)-1 / 4; /* times 16 bytes: more than any calloc gives */
     const char *msg;
+    int i;
     char *argv[3] = {(char *)"f", (char *)"out=" DIR "/runfail", (char *)"b=3"};
     sph_case_param P[] = {
         SPH_CASE_REAL("a", &a, 0, 0, 10, SPH_CASE_AUTO | SPH_CASE_OPEN_LO, "a [-]"),
@@ -546,10 +548,24 @@ static void run_failures(void)
     CHECK(a == 7 && b == 3); /* 0 resolved, a given value kept */
     capture_begin();
     CHECK_EQ_INT(sph_run_start(&r, &cs, NULL), 0);
+    capture_end();
+#if !defined(__SANITIZE_ADDRESS__) /* AddressSanitizer stops at an overflowing calloc */
+    capture_begin();
     CHECK(sph_run_alloc(&r, huge, 16) == NULL); /* calloc refuses: reported */
     msg = capture_end();
     CHECK_EQ_INT(cs.status, 1);
     CHECK(strstr(msg, "runfail: out of memory") != NULL);
+    cs.status = 0;
+    cs.reason[0] = 0;
+#endif
+    (void)huge;
+    /* a full list of arrays: the one too many is freed and reported, the others freed at the end */
+    capture_begin();
+    for (i = 0; i < SPH_RUN_MAX_ARRAYS; i++) CHECK(sph_run_alloc(&r, 8, 8) != NULL);
+    CHECK(sph_run_alloc(&r, 8, 8) == NULL);
+    msg = capture_end();
+    CHECK_EQ_INT(cs.status, 1);
+    CHECK(strstr(msg, "SPH_RUN_MAX_ARRAYS") != NULL);
     cs.status = 0;
     cs.reason[0] = 0;
     capture_begin();
@@ -562,6 +578,16 @@ static void run_failures(void)
     msg = capture_end();
     CHECK(strstr(msg, "mirrors full") && !strstr(msg, "raise"));
     CHECK_EQ_INT(sph_run_check(&r, SPH_OK, "fine"), 0);
+    { /* end to end: a pipe too coarse for mirrors=3 (240 mirrors for 217 rows) stops at its first step */
+        static char buf[1 << 14];
+        int rc = system("OMP_NUM_THREADS=1 out/bin/poiseuille dim=3 ny=4 nx=6 t_end=1e-4 out=" DIR "/pf >" DIR
+                        "/pf.txt 2>" DIR "/pf.err");
+        CHECK(WIFEXITED(rc) && WEXITSTATUS(rc) == 1);
+        slurp(DIR "/pf.err", buf, sizeof buf);
+        CHECK(strstr(buf, "raise mirrors=") && strstr(buf, "last good frame kept"));
+        slurp(DIR "/pf.txt", buf, sizeof buf);
+        CHECK(strstr(buf, "0 steps, failed)") != NULL);
+    }
     capture_begin();
     CHECK_EQ_INT(sph_run_end(&r, "no run"), 1);
     capture_end();
