@@ -16,12 +16,10 @@ int main(int argc, char **argv)
     sph_isph_desc d = {0};
     sph_isph s;
     sph_case cs;
-    sph_case_csv csv;
     sph_run r = {0};
-    sph_vtk_field fl[2];
     char rate[64] = "too few steps for a decay rate";
     double re, nu, ke0 = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-    int i, j, nx, n, ns = 0;
+    int i, j, nx, n, ns = 0, ck;
     sph_case_param P[] = {
         SPH_CASE_INT("nx", &nx, 50, 8, 4000, "particles across the box [-]"),
         SPH_CASE_REAL("re", &re, 100, 1e-3, 1e6, 0, "Reynolds number U L / nu [-]"),
@@ -33,8 +31,7 @@ int main(int argc, char **argv)
     };
     if (sph_case_args(&cs, "taylor_green", argc, argv, P, sizeof P / sizeof P[0])) return cs.status;
     if (sph_case_only(&cs, "shift_coef", r.shift != 2, "shift=xu|lind")) return cs.status;
-    if (d.shift_coef == 0) /* sph_isph.h's defaults */
-        sph_case_resolved(&cs, "shift_coef", r.shift == 1 ? 2 : 0.04);
+    sph_case_auto(&cs, "shift_coef", r.shift == 1 ? 2 : 0.04); /* sph_isph.h's defaults */
     if (sph_run_start(&r, &cs, "error.csv")) return cs.status;
     n = nx * nx;
     nu = U * L / re;
@@ -51,11 +48,10 @@ int main(int argc, char **argv)
             u[1] = U * sin(k * x[0]) * cos(k * x[1]);
             ke0 += u[0] * u[0] + u[1] * u[1];
         }
-    fl[0] = sph_vtk_vector("velocity", s.u[0]);
-    fl[1] = sph_vtk_scalar("pressure", s.psi); /* rho = 1 kg/m^3: p = psi */
-    sph_run_fields(&r, 2, fl);
-    sph_case_csv_open(&cs, &csv, "error.csv", "t,ke_ratio,ke_analytic,u_rms_error\n", 0);
-    do { /* error.csv every step */
+    sph_run_field(&r, sph_vtk_vector("velocity", s.u[0]));
+    sph_run_field(&r, sph_vtk_scalar("pressure", s.psi)); /* rho = 1 kg/m^3: p = psi */
+    ck = sph_run_csv(&r, "error.csv", "t,ke_ratio,ke_analytic,u_rms_error\n", 0); /* a row every step */
+    do {
         double ke = 0, e2 = 0, f = exp(-2 * nu * k * k * s.t);
         for (i = 0; i < n; i++) {
             double *x = s.x[i];
@@ -64,7 +60,7 @@ int main(int argc, char **argv)
             ke += s.u[i][0] * s.u[i][0] + s.u[i][1] * s.u[i][1];
             e2 += (s.u[i][0] - ua) * (s.u[i][0] - ua) + (s.u[i][1] - va) * (s.u[i][1] - va);
         }
-        sph_case_csv_row(&cs, &csv, "%.9g,%.9g,%.9g,%.9g\n", s.t, ke / ke0, f * f, sqrt(e2 / n) / (U * f));
+        sph_run_row(&r, ck, "%.9g,%.9g,%.9g,%.9g\n", s.t, ke / ke0, f * f, sqrt(e2 / n) / (U * f));
         if (s.t > 0) { /* least-squares slope of log(KE / KE0) over t */
             sx += s.t;
             sy += log(ke / ke0);
@@ -73,7 +69,6 @@ int main(int argc, char **argv)
             ns++;
         }
     } while (sph_run_step(&r));
-    sph_case_csv_close(&cs, &csv);
     if (ns > 1)
         snprintf(rate, sizeof rate, "KE decay rate / analytic = %.4f",
                  -(ns * sxy - sx * sy) / (ns * sxx - sx * sx) / (4 * nu * k * k));
