@@ -100,6 +100,14 @@
  *   sph_case_fail, sph_case_solver_failed, sph_case_end
  *                            failures, the summary, the exit status.
  *
+ * OpenMP threads wait passively: built with -fopenmp, sph_case_args
+ * restarts the program once with OMP_WAIT_POLICY=passive when the user set
+ * no policy (libgomp reads it only at start-up). Its default spins at every
+ * barrier, and on a machine whose other core is busy the spinning thread
+ * holds the core the working one needs: the Poiseuille example at ny = 40
+ * took 222 s on 2 threads against 24 s on 1, and 15.5 s passive (README).
+ * OMP_WAIT_POLICY=active (or any value) set by the user is kept.
+ *
  * Configuration macros:
  *   SPH_CASE_MAX_FRAMES  frames a .pvd series can hold (default 1001)
  *   SPH_CASE_MAX_CLOCKS  output clocks per case (default 8)
@@ -107,7 +115,8 @@
  * History: 2026-12 first version (positional parameters, progress line);
  * 2026-12 parameter table by name with kinds and ranges, out=, cleaning
  * of stale output, frame writer, checked row-whole CSV, output-time dt cap;
- * 2026-12 sph_case_phase_end, sph_case_is_due, sph_case_auto.
+ * 2026-12 sph_case_phase_end, sph_case_is_due, sph_case_auto;
+ * 2026-12 passive OpenMP waiting.
  */
 #ifndef SPH_CASE_H
 #define SPH_CASE_H
@@ -385,6 +394,10 @@ static inline int sph_case_args(sph_case *c, const char *name, int argc, char **
                                 sph_case_param *p, int np)
 {
     int i, k, out_given = 0;
+#if defined(_OPENMP) && defined(__linux__)
+    if (argc > 0 && !getenv("OMP_WAIT_POLICY") && setenv("OMP_WAIT_POLICY", "passive", 1) == 0)
+        execv("/proc/self/exe", argv); /* returns only if it failed: run on as started */
+#endif
     memset(c, 0, sizeof *c);
     c->name = name;
     c->p = p;
@@ -499,7 +512,11 @@ static inline int sph_case_start(sph_case *c, double t_end, const char *outputs)
             fprintf(stderr, " %s=%.*s", q->name, (int)strcspn(s, "|"), s);
         } else fprintf(stderr, " %s=%g", q->name, q->real ? *q->real : (double)*q->integer);
     }
-    fprintf(stderr, " out=%s\n", c->dir);
+    fprintf(stderr, " out=%s", c->dir);
+#ifdef _OPENMP
+    fprintf(stderr, " (OpenMP, OMP_WAIT_POLICY=%s)", getenv("OMP_WAIT_POLICY") ? getenv("OMP_WAIT_POLICY") : "");
+#endif
+    fprintf(stderr, "\n");
     return 0;
 }
 

@@ -2,6 +2,9 @@
 # Runs each test program given, sums the "P passed, F failed" line each one
 # prints last, and ends with the total. A program that crashes, exits non-zero
 # without failed checks, or prints no summary counts as one failed check.
+# OpenMP threads wait passively (libgomp's default spins at each barrier,
+# which on a shared machine stalls the thread doing the work: sph_case.h).
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 pass=0; fail=0; mkdir -p out/test
 for t in "$@"; do
     name=$(echo "$t" | sed 's|out/build/||; s|/|-|g')

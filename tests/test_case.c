@@ -434,6 +434,19 @@ static void poiseuille_run(void)
         CHECK(fabs(tl - 1e-4) <= 1e-16); /* the last frame at t_end */
     }
     (void)last;
+    /* OpenMP waits passively unless the user chose a policy (sph_case_args
+     * restarts the program with OMP_WAIT_POLICY=passive); the parameter
+     * line on stderr says which policy the run had */
+    rc = system("env -u OMP_WAIT_POLICY OMP_NUM_THREADS=2 out/bin/poiseuille t_end=1e-4 frames=0 out=" DIR
+                "/pois2 >/dev/null 2>" DIR "/pois2.err");
+    CHECK(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
+    slurp(DIR "/pois2.err", buf, sizeof buf);
+    CHECK(strstr(buf, "(OpenMP, OMP_WAIT_POLICY=passive)") != NULL);
+    rc = system("OMP_WAIT_POLICY=active OMP_NUM_THREADS=2 out/bin/poiseuille t_end=1e-4 frames=0 out=" DIR
+                "/pois2 >/dev/null 2>" DIR "/pois2.err");
+    CHECK(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
+    slurp(DIR "/pois2.err", buf, sizeof buf);
+    CHECK(strstr(buf, "(OpenMP, OMP_WAIT_POLICY=active)") != NULL);
 }
 
 /* ---- sph_run.h --------------------------------------------------------------- */
