@@ -159,6 +159,16 @@
  * drift apart, CG restarts from the current psi (counted in iterations).
  * Defaults: tol 1e-6, max_iter 2000 (the thesis states neither).
  *
+ * Fallback: with mirrors on curved or cornered walls the operator is not
+ * exactly symmetric (each particle's mirrors are reflections in its own
+ * nearest triangles), and on coarse walls CG can stall or diverge
+ * (tests/test_ppe_walls.c: the pipe expansion at 3.75 particles across,
+ * asymmetry 6e-4, CG diverges). When CG fails on a system that needs no
+ * projection, BiCGStab (Jacobi right-preconditioned, the same apply) takes
+ * over from CG's iterate, or from zero if CG made it worse, for up to
+ * max_iter more iterations; res.fallback says so. desc.fallback = -1 turns
+ * it off. Symmetric systems never reach it.
+ *
  * Configuration macros:
  *   SPH_PPE_BLOCK   rows per reduction block (default 1024): the partial
  *                   sums of each block are added in block order, which
@@ -179,7 +189,8 @@
  *
  * History: 2026-12 first version; 2026-12 desc.dom (a sph_domain) in place
  * of dim, h, period, eta2, x_ij from sph_domain_xij, errors in ppe.err,
- * the Use block a complete program.
+ * the Use block a complete program; 2026-12 BiCGStab fallback, misuse
+ * refused (decreasing nb_start, a solve after a failed setup).
  */
 #ifndef SPH_PPE_H
 #define SPH_PPE_H
@@ -218,6 +229,9 @@ typedef struct sph_ppe_desc {
     int nullspace;    /* 0 auto (project if no mirror has a != 1), 1 always
                          (for a singular system the auto rule misses),
                          -1 never (shows the failure) */
+    int fallback;     /* 0 (default): when CG fails on a system without the
+                         projection, BiCGStab takes over from CG's psi;
+                         -1: CG only (shows the failure) */
 } sph_ppe_desc;
 
 /* What a solve did. */
@@ -227,6 +241,8 @@ typedef struct sph_ppe_result {
     double residual;  /* [-] final true relative residual |f - A psi| / |f| */
     double residual0; /* [-] relative residual of the starting psi */
     int projected;    /* 1 if the null space was projected out */
+    int fallback;     /* 1 if CG failed and BiCGStab finished the solve
+                         (iterations then counts both) */
     double rhs_mean;  /* [-] sum f_i / |f|_2 before projection: the
                          inconsistency of a singular system */
 } sph_ppe_result;
@@ -235,7 +251,7 @@ typedef struct sph_ppe_result {
 typedef struct sph_ppe {
     /* Resolved settings. */
     sph_domain dom;  /* resolved (sph_domain_resolve) */
-    int max_iter, nullspace;
+    int max_iter, nullspace, fallback;
     double eta2_m2, tol; /* [m^2] eta^2 = dom.eta2 h^2; [-] */
     sph_error err;   /* details of the last failure (index: the particle) */
     /* Borrowed from the last setup: must stay unchanged until the last
@@ -258,6 +274,8 @@ typedef struct sph_ppe {
     int64_t cap_pairs;
     int cap_f, cap_all, cap_blk;
     int ready;       /* 1 after a setup that succeeded: solve refuses otherwise */
+    double *bw;      /* BiCGStab's work vectors, allocated at its first use */
+    int cap_bw;
 } sph_ppe;
 
 /* Checks the desc; allocates nothing. Enters with any s, leaves it ready
@@ -275,6 +293,7 @@ static inline int sph_ppe_init(sph_ppe *s, const sph_ppe_desc *d)
     s->tol = d->tol > 0 ? d->tol : 1e-6;
     s->max_iter = d->max_iter > 0 ? d->max_iter : 2000;
     s->nullspace = d->nullspace;
+    s->fallback = d->fallback != -1;
     if (d->tol < 0 || !isfinite(d->tol) || d->max_iter < 0 || d->nullspace < -1 ||
         d->nullspace > 1)
         return sph_error_set(&s->err, SPH_ERR_ARG, -1,
@@ -287,7 +306,8 @@ static inline int sph_ppe_init(sph_ppe *s, const sph_ppe_desc *d)
 static inline void sph_ppe_free(sph_ppe *s)
 {
     free(s->coef); free(s->inv_diag); free(s->vol); free(s->bconst);
-    free(s->r); free(s->q); free(s->f); free(s->p); free(s->part);
+    free(s->r); free(s->q); free(s->f); free(s->p); free(s->part); free(s->bw);
+    s->bw = NULL; s->cap_bw = 0;
     s->coef = s->inv_diag = s->vol = s->bconst = NULL;
     s->r = s->q = s->f = s->p = s->part = NULL;
     s->cap_pairs = 0; s->cap_f = s->cap_all = s->cap_blk = 0;
@@ -504,6 +524,73 @@ static inline double sph__ppe_residual(sph_ppe *s, double *psi)
     return rr;
 }
 
+static inline double sph__ppe_dot(const double *a, const double *b, int n)
+{
+    double t = 0.0;
+    int i;
+    for (i = 0; i < n; i++) t += a[i] * b[i];
+    return t;
+}
+
+/* Jacobi right-preconditioned BiCGStab (Saad, Alg. 7.7 with M = D) from
+ * psi, on the same operator, for the systems CG cannot finish: with
+ * mirrors on curved or cornered walls particle i's mirror of j and j's
+ * mirror of i are not at the same distance, so A is not exactly symmetric
+ * (|w.Av - v.Aw| / sum |w_i (Av)_i| measured 1e-3 - 1e-2 in a pipe
+ * expansion at 5 - 8 particles across: tests/test_ppe_walls.c) and CG
+ * stalls or diverges there. Serial dot products: the same bits on any
+ * thread count. Returns SPH_OK when the true residual is within tol2,
+ * with *it advanced by the iterations and *rr the true |r|^2. */
+static inline int sph__ppe_bicgstab(sph_ppe *s, double *psi, double tol2, int *it, double *rr)
+{
+    int i, nf = s->n_fluid, na = nf + s->n_mirror, it0 = *it;
+    double rho = 1.0, alpha = 1.0, omega = 1.0, *r0, *pp, *ph, *v, *sv, *sh, *t;
+    if (na > s->cap_bw || !s->bw) {
+        double *b = (double *)realloc(s->bw, 7 * (size_t)(na ? na : 1) * sizeof(double));
+        if (!b) return SPH_ERR_NOMEM;
+        s->bw = b; s->cap_bw = na;
+    }
+    r0 = s->bw; pp = r0 + na; ph = pp + na; v = ph + na; sv = v + na; sh = sv + na; t = sh + na;
+    *rr = sph__ppe_residual(s, psi); /* s->r = f - A psi */
+    for (i = 0; i < nf; i++) { r0[i] = s->r[i]; pp[i] = v[i] = 0.0; }
+    while (*rr > tol2 && *it - it0 < s->max_iter) {
+        double rho_new = sph__ppe_dot(r0, s->r, nf), beta, rv, tt, ss;
+        if (!(rho_new != 0.0) || !isfinite(rho_new)) return SPH_ERR_NOCONV;
+        beta = (rho_new / rho) * (alpha / omega);
+        for (i = 0; i < nf; i++) {
+            pp[i] = s->r[i] + beta * (pp[i] - omega * v[i]);
+            ph[i] = s->inv_diag[i] * pp[i];
+        }
+        sph__ppe_apply(s, ph, v);
+        rv = sph__ppe_dot(r0, v, nf);
+        if (!(rv != 0.0) || !isfinite(rv)) return SPH_ERR_NOCONV;
+        alpha = rho_new / rv;
+        for (i = 0; i < nf; i++) sv[i] = s->r[i] - alpha * v[i];
+        (*it)++;
+        ss = sph__ppe_dot(sv, sv, nf);
+        if (ss <= tol2) {
+            for (i = 0; i < nf; i++) psi[i] += alpha * ph[i];
+        } else {
+            for (i = 0; i < nf; i++) sh[i] = s->inv_diag[i] * sv[i];
+            sph__ppe_apply(s, sh, t);
+            tt = sph__ppe_dot(t, t, nf);
+            if (!(tt > 0) || !isfinite(tt)) return SPH_ERR_NOCONV;
+            omega = sph__ppe_dot(t, sv, nf) / tt;
+            if (!(omega != 0.0)) return SPH_ERR_NOCONV;
+            for (i = 0; i < nf; i++) {
+                psi[i] += alpha * ph[i] + omega * sh[i];
+                s->r[i] = sv[i] - omega * t[i];
+            }
+        }
+        rho = rho_new;
+        /* the recurrence residual, confirmed with the true one below */
+        *rr = ss <= tol2 ? 0.0 : sph__ppe_dot(s->r, s->r, nf);
+        if (*rr <= tol2) *rr = sph__ppe_residual(s, psi);
+        if (!isfinite(*rr)) return SPH_ERR_NOCONV;
+    }
+    return *rr <= tol2 ? SPH_OK : SPH_ERR_NOCONV;
+}
+
 /* Solves lap psi = rhs on the fluid particles of the last setup.
  *   rhs [1/s^2]  [n_fluid] div u* / dt (any source term, in the units of
  *                lap psi); not modified
@@ -525,7 +612,7 @@ static inline int sph_ppe_solve(sph_ppe *s, const double *rhs, double *psi,
     sph_ppe_result rdummy;
     int i, it = 0, nf = s->n_fluid, nblk = sph__ppe_blocks(nf), bad = 0, status;
     double fn2 = 0.0, fsum = 0.0, fn, rr, rz = 0.0, tol2, wsum = 0.0, vsum = 0.0;
-    double true_rr = -1.0; /* |f - A psi|^2 at psi, once known */
+    double true_rr = -1.0, rr0; /* |f - A psi|^2 at psi, once known; at the start */
     if (!res) res = &rdummy;
     memset(res, 0, sizeof *res);
     sph_error_clear(&s->err);
@@ -556,7 +643,7 @@ static inline int sph_ppe_solve(sph_ppe *s, const double *rhs, double *psi,
         goto finish;
     }
     tol2 = s->tol * s->tol * fn2;
-    rr = sph__ppe_residual(s, psi);
+    rr = rr0 = sph__ppe_residual(s, psi);
     true_rr = rr;
     res->residual0 = sqrt(rr) / fn;
     for (;;) { /* (re)start: p = D^-1 r */
@@ -592,7 +679,8 @@ SPH_OMP(omp parallel for schedule(static) if(nf >= SPH_PPE_PAR_MIN))
                 }
                 rz_new = sph__ppe_sum(s, 0);
                 rr = sph__ppe_sum(s, 1);
-                if (!isfinite(rr)) { status = SPH_ERR_NOCONV; goto finish; }
+                /* diverging (1e4 x the start's residual): CG will not recover */
+                if (!isfinite(rr) || rr > 1e8 * rr0) { status = SPH_ERR_NOCONV; goto finish; }
                 beta = rz_new / rz;
                 rz = rz_new;
 SPH_OMP(omp parallel for schedule(static) if(nf >= SPH_PPE_PAR_MIN))
@@ -606,6 +694,21 @@ SPH_OMP(omp parallel for schedule(static) if(nf >= SPH_PPE_PAR_MIN))
         if (it >= s->max_iter) { status = SPH_ERR_NOCONV; break; }
     }
 finish:
+    if (status == SPH_ERR_NOCONV && s->fallback && !s->project && fn > 0) {
+        /* from CG's last iterate, or from zero where CG made it worse than
+         * its start (a diverging CG) */
+        double now = sph__ppe_residual(s, psi);
+        if (!(now <= res->residual0 * res->residual0 * fn2))
+            for (i = 0; i < nf; i++) psi[i] = 0.0;
+        status = sph__ppe_bicgstab(s, psi, tol2, &it, &true_rr);
+        res->fallback = 1;
+        if (status == SPH_ERR_NOMEM) {
+            sph_error_set(&s->err, status, -1, "ppe solve: out of memory for BiCGStab");
+            return status;
+        }
+        for (i = 0; i < nf && status != SPH_OK; i++) if (!isfinite(psi[i])) psi[i] = 0.0;
+        if (status != SPH_OK) true_rr = -1.0;
+    }
     if (fn > 0) res->residual = sqrt(true_rr >= 0 ? true_rr : sph__ppe_residual(s, psi)) / fn;
     res->iterations = it;
     if (s->project && s->singular && nf > 0) { /* zero volume-weighted mean */
@@ -617,8 +720,8 @@ finish:
                       (s->mirror_b ? s->mirror_b[i] : 0.0);
     if (status != SPH_OK)
         sph_error_set(&s->err, status, -1,
-                      "ppe solve: no convergence after %d iterations (residual %.3g, tol %.3g)",
-                      it, res->residual, s->tol);
+                      "ppe solve: no convergence after %d iterations%s (residual %.3g, tol %.3g)",
+                      it, res->fallback ? " (CG, then BiCGStab)" : "", res->residual, s->tol);
     return status;
 }
 

@@ -61,7 +61,9 @@
  *   t_end    [s] the run's end (sph_case_start);
  *   frames   a frame clock of interval t_end / frames (0: no frames);
  *   mirrors  [-] desc.mirror_cap = ceil(mirrors n) when the desc has none,
- *            and "raise mirrors=" after a capacity failure;
+ *            at least twice the particles of a 2h layer on the walls (a
+ *            coarse dx needs more than mirrors x n), and "raise mirrors="
+ *            after a capacity failure;
  *   shift    the choice xu|lind|none into desc.shift (xu leaves it);
  *   max_n    [-] for the case's sph_case_check_size.
  *
@@ -229,9 +231,24 @@ static inline int sph_run_init(sph_run *r, sph_isph *s, sph_isph_desc *d, int n,
 {
     if (r->c->status) return 1; /* an earlier call of the case failed (an allocation, a fill) */
     if (r->mirrors > 0 && d->mirror_cap == 0) d->mirror_cap = (int)ceil(r->mirrors * n);
-    if (r->shift) d->shift = r->shift == 2 ? SPH_ISPH_SHIFT_NONE : SPH_ISPH_SHIFT_LIND;
     if (!d->mesh && !d->mesh2d && r->mesh.nt > 0) d->mesh = &r->mesh;
     if (!d->mesh && !d->mesh2d && r->mesh2d.ns > 0) d->mesh2d = &r->mesh2d;
+    if (r->mirrors > 0 && (d->mesh || d->mesh2d) && d->dx > 0) {
+        /* At a coarse dx the walls' layer of 2h holds more mirrors than
+         * mirrors x n: the floor is twice that layer's particle count. */
+        double h = (d->h_dx > 0 ? d->h_dx : 1.3) * d->dx, est;
+        if (d->mesh) est = 2 * sph_mesh_total_area(d->mesh) * 2 * h / (d->dx * d->dx * d->dx);
+        else {
+            int k;
+            for (est = 0, k = 0; k < d->mesh2d->ns; k++) {
+                const double *a = d->mesh2d->x[d->mesh2d->seg[k][0]], *b = d->mesh2d->x[d->mesh2d->seg[k][1]];
+                est += hypot(b[0] - a[0], b[1] - a[1]);
+            }
+            est *= 2 * 2 * h / (d->dx * d->dx);
+        }
+        if (est > d->mirror_cap && est < 1e9) d->mirror_cap = (int)ceil(est);
+    }
+    if (r->shift) d->shift = r->shift == 2 ? SPH_ISPH_SHIFT_NONE : SPH_ISPH_SHIFT_LIND;
     if (sph_run_check(r, sph_isph_init(s, d, n), s->err.msg)) return 1;
     r->s = s;
     if (x0) memcpy(s->x, x0, (size_t)n * sizeof *x0);
