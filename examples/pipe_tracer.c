@@ -14,8 +14,7 @@ static const char *SN[SPH_NSPECIES] = {"pt", "th", "fg", "fi", "rp", "ap", "bp"}
 static int step(sph_isph *s, const sph_species_params *sp, const sph_species_diffusion_desc *dd,
                 double (*c)[SPH_NSPECIES], double (*cn)[SPH_NSPECIES], double dt_diff, sph_error *e)
 {
-    const int64_t *nbs;
-    const int *nb;
+    const int64_t *nbs; const int *nb; /* the solver's lists */
     int st;
     sph_isph_limit_dt(s, dt_diff, "species diffusion");
     if ((st = sph_isph_begin(s)) != SPH_OK) return *e = s->err, st;
@@ -41,7 +40,7 @@ int main(int argc, char **argv)
     char name[64], head[96];
     unsigned char *keep;
     sph_case_param P[] = {
-        SPH_CASE_REAL("dx", &dx, 5e-4, 1e-4, 2e-3, 0, "particle spacing [m] (thesis: 2.5e-4, 30 across D1)"),
+        SPH_CASE_REAL("dx", &dx, 5e-4, 1e-4, 2e-3, 0, "particle spacing [m], <= d1 / 8 (thesis: 2.5e-4)"),
         SPH_RUN_T_END(&r.t_end, 0.4, 100), SPH_RUN_MAX_N(&r.max_n, 5e6),
         SPH_CASE_REAL("u_mean", &u_mean, 0.16, 1e-6, 10, 0, "mean inflow speed [m/s]"),
         SPH_CASE_REAL("ramp", &ramp, 0.01, 0, 100, 0, "inflow ramp-up time [s] (0: impulsive start)"),
@@ -60,6 +59,7 @@ int main(int argc, char **argv)
         hypot(pr[0][1], pr[0][2]) >= 0.5 * (pr[0][0] < d1 ? d1 : d2))
         return sph_case_refuse(&cs, "px, py, pz", "(%g, %g, %g) m is outside the pipe", pr[0][0], pr[0][1],
                                pr[0][2]);
+    if (d1 < 8 * dx) return sph_case_refuse(&cs, "dx", "%g m: %.1f across d1, under 8", dx, d1 / dx);
     if (sph_case_check_size(&cs, 0.25 * SPH_KERNEL_PI * (d1 * d1 * d1 + 3 * d2 * d2 * d2) / (dx * dx * dx),
                             r.max_n, "dx, d1, d2", "max_n")) /* the two pipes' volume over dx^3 */
         return cs.status;

@@ -105,6 +105,7 @@ static const bad_line BAD[] = {
     {"taylor_green", "t_end=0", "t_end"}, {"taylor_green", "h_dx=0", "h_dx"},
     {"pipe_tracer", "rho=0", "rho"}, {"pipe_tracer", "d2=1", "d2"},
     {"pipe_tracer", "dx=1e-4 d2=0.05", "dx"}, {"pipe_tracer", "px=0.5", "px"},
+    {"pipe_tracer", "dx=1e-3", "dx"}, /* 7.5 across d1: the flow drained the pipe and blew up */
     {"pipe_tracer", "cfl=0", "cfl"}, {"pipe_tracer", "u_mean=0", "u_mean"},
     {"pipe_tracer", "fill=0.5", "fill"}, {"pipe_tracer", "tol=-1", "tol"},
     {"injury_pipe", "rho=-1", "rho"}, {"injury_pipe", "E=0", "E"},
