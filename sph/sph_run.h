@@ -61,8 +61,9 @@
  *   t_end    [s] the run's end (sph_case_start);
  *   frames   a frame clock of interval t_end / frames (0: no frames);
  *   mirrors  [-] desc.mirror_cap = ceil(mirrors n) when the desc has none,
- *            at least twice the particles of a 2h layer on the walls (a
- *            coarse dx needs more than mirrors x n), and "raise mirrors="
+ *            and unless given, at least twice the particles of a 2h layer
+ *            on the walls (a coarse dx needs more than mirrors x n),
+ *            and "raise mirrors="
  *            after a capacity failure;
  *   shift    the choice xu|lind|none into desc.shift (xu leaves it);
  *   max_n    [-] for the case's sph_case_check_size.
@@ -233,7 +234,7 @@ static inline int sph_run_init(sph_run *r, sph_isph *s, sph_isph_desc *d, int n,
     if (r->mirrors > 0 && d->mirror_cap == 0) d->mirror_cap = (int)ceil(r->mirrors * n);
     if (!d->mesh && !d->mesh2d && r->mesh.nt > 0) d->mesh = &r->mesh;
     if (!d->mesh && !d->mesh2d && r->mesh2d.ns > 0) d->mesh2d = &r->mesh2d;
-    if (r->mirrors > 0 && (d->mesh || d->mesh2d) && d->dx > 0) {
+    if (r->mirrors > 0 && !sph_case_given(r->c, "mirrors") && (d->mesh || d->mesh2d) && d->dx > 0) {
         /* At a coarse dx the walls' layer of 2h holds more mirrors than
          * mirrors x n: the floor is twice that layer's particle count. */
         double h = (d->h_dx > 0 ? d->h_dx : 1.3) * d->dx, est;

@@ -592,15 +592,19 @@ static void run_failures(void)
     msg = capture_end();
     CHECK(strstr(msg, "mirrors full") && !strstr(msg, "raise"));
     CHECK_EQ_INT(sph_run_check(&r, SPH_OK, "fine"), 0);
-    { /* end to end: a pipe too coarse for mirrors=3 (240 mirrors for 217 rows) stops at its first step */
+    { /* end to end: a pipe too coarse for mirrors=0.5 given (240 mirrors, room for 109) stops at its
+       * first step; by default the wall-layer floor gives it room (below) */
         static char buf[1 << 14];
-        int rc = system("OMP_NUM_THREADS=1 out/bin/poiseuille dim=3 ny=4 nx=6 t_end=1e-4 out=" DIR "/pf >" DIR
-                        "/pf.txt 2>" DIR "/pf.err");
+        int rc = system("OMP_NUM_THREADS=1 out/bin/poiseuille dim=3 ny=4 nx=6 t_end=1e-4 mirrors=0.5 out=" DIR
+                        "/pf >" DIR "/pf.txt 2>" DIR "/pf.err");
         CHECK(WIFEXITED(rc) && WEXITSTATUS(rc) == 1);
         slurp(DIR "/pf.err", buf, sizeof buf);
         CHECK(strstr(buf, "raise mirrors=") && strstr(buf, "last good frame kept"));
         slurp(DIR "/pf.txt", buf, sizeof buf);
         CHECK(strstr(buf, "0 steps, failed)") != NULL);
+        rc = system("OMP_NUM_THREADS=1 out/bin/poiseuille dim=3 ny=4 nx=6 t_end=1e-4 out=" DIR "/pf >" DIR
+                    "/pf.txt 2>" DIR "/pf.err");
+        CHECK(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
     }
     capture_begin();
     CHECK_EQ_INT(sph_run_end(&r, "no run"), 1);
