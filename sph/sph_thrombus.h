@@ -64,14 +64,48 @@
  *                   the thrombin amplification of the shear rate if on;
  *   sph_isph_finish: predictor with them (ACTION 4), PPE (5), corrector
  *                   (6), move (7), inflow, shifting;
+ *   clot viscosity: solid particles get nu_s = max(nu, Umax dx / Re_s)
+ *                   for this step (desc.solid_re = Re_s, Stability below);
  *   dt control:     every limit through sph_isph_limit_dt (named in
  *                   s.dt_reason): before begin the last step's spring
- *                   ("spring") and species diffusion ("species diffusion")
- *                   limits and desc.cfl_solid dx / Umax once a clot exists
- *                   ("CFL solid"); after begin this step's new spring and
- *                   species limits. A fixed dt above one is refused.
+ *                   ("spring"), species diffusion ("species diffusion")
+ *                   and clot viscosity ("solid viscosity") limits, and
+ *                   desc.cfl_solid dx / Umax once a clot exists if set
+ *                   ("CFL solid"); after begin this step's new spring,
+ *                   clot viscosity and species limits. A fixed dt above
+ *                   one is refused.
  * Solid particles stay in the PPE like any other (monolithic: no
- * interface); only the springs make them solid.
+ * interface); only the springs and their viscosity make them solid.
+ *
+ * Stability (doc/thrombus_stability.md has the measurements): a clot in a
+ * fast flow needs, besides the flow's CFL,
+ *     dt <= 2 / sqrt(Lambda) ~ 0.158 sqrt(m / (k_e dx))    springs
+ *     U dx / nu_s <= Re_s, Re_s <= 5                        clot viscosity
+ *     dt <= 0.1 h^2 / nu_s = 0.1 (h / dx)^2 Re_s dx / U      its viscous limit
+ * with m the particle mass (rho dx^3), k_e dx the bond stiffness, U the
+ * largest speed, Lambda the network's Gershgorin bound (sph_springs.h: the
+ * value is that of the bulk of the lattice at h = 1.3 dx). The second is a
+ * condition on nu_s, not on dt: with the fluid's nu on the solids (desc.
+ * solid_re < 0, the thesis's reading) the injured pipe (at CFL 0.25 and
+ * at the old cap 0.1) and a 2D channel with a pre-built clot (tests/
+ * test_thrombus_stability.c; U dx / nu = 150 - 300; CFL 0.25, 0.1, 0.05)
+ * ran away, the energy coming from the projection and the shift's
+ * velocity correction next to the clot, not from the springs, the anchors
+ * or the bonding (each ruled out by a run without it). A solid held still beside a flow that passes it
+ * at U is a velocity jump over one spacing, at a shear rate ~ U / dx; the
+ * viscosity damps grid-scale noise at ~ nu (pi / dx)^2, and the two
+ * balance at U dx / nu ~ pi^2 ~ 10. Measured: Re_s 2, 3, 5 held to 1 s,
+ * 7 failed at 0.97 s, 10 at 0.17 s (2D, 20 across, Xu); the default 3. The
+ * third limit is then a Courant number U dt / dx <= 0.51 (h = 1.3 dx) or
+ * 0.60 (h = 1.41 dx), above the solver's 0.25, so it binds only for a
+ * desc.cfl above it: no clot CFL cap is needed (desc.cfl_solid, 0.1 until
+ * now, is off by default; in the 2D case the old treatment failed at it
+ * too). Nor does a smaller dt help: with Xu shifting the 2D case with nu_s
+ * failed at CFL 0.1 and 0.05 and held at 0.25 - 0.5. Not covered: a stiff clot (E = 2000 Pa at dx = 1.25 mm) still fails
+ * in the 2D channel at any CFL, with or without nu_s, by a void opening
+ * next to the wall (a particle left without neighbours: the PPE gets a
+ * second null space and CG diverges) or a solid particle pushed through
+ * the wall.
  *
  * Earlier approaches (the species still run if desc.species, but nothing
  * switches by species): a particle that comes within act_dist of the
@@ -98,7 +132,9 @@
  * solver's s.err.msg and index are carried over when the solver failed).
  *
  * History: 2026-12 first version; 2026-12 on the solver's face, dt limits
- * through sph_isph_limit_dt, th.err replaces th.msg.
+ * through sph_isph_limit_dt, th.err replaces th.msg; 2026-12 the clot
+ * viscosity (desc.solid_re, th.nu_solid, th.dt_solid) in place of the
+ * clot CFL cap (desc.cfl_solid now off by default).
  */
 #ifndef SPH_THROMBUS_H
 #define SPH_THROMBUS_H
@@ -145,13 +181,15 @@ typedef struct sph_thrombus_desc {
                              viscous / aggregation (0: dx) */
     double visc_factor;   /* [-] viscous model (0: 100) */
     double k_ag;          /* [N/m] aggregation (0: 0.005) */
-    double cfl_solid;     /* [-] Umax dt / dx while any particle is solid or
-                             activated (0: 0.1; < 0: the solver's CFL only).
-                             The injured pipe at the solver's 0.25 ran away
-                             at t = 0.18 - 0.26 s once the clot filled 25 -
-                             45 % of the pipe, at every shifting variant,
-                             Phi 1e3 - 1e5 and E 20 - 2000 Pa; at 0.1 it
-                             held to 0.4 s (examples/injury_pipe.c) */
+    double cfl_solid;     /* [-] > 0: Umax dt / dx cap while any particle is
+                             solid or activated (0 or < 0: none, the
+                             solver's CFL; the solid viscosity below is what
+                             holds the clot, doc/thrombus_stability.md) */
+    double solid_re;      /* [-] springs model: the clot's grid Reynolds
+                             number Re_s; solid particles get the viscosity
+                             nu_s = max(nu, Umax dx / Re_s) (0: 3; < 0: off,
+                             solids keep the fluid's nu: the old treatment;
+                             Re_s >= 7 ran away, see Stability) */
     double amp_dist;      /* [m] > 0: the thrombin amplification of the
                              species parameters acts only within this
                              distance of the injured wall (at most 2h, the
@@ -176,6 +214,8 @@ typedef struct sph_thrombus {
     double lo[3], hi[3];      /* [m] the solids' bounding box */
     long n_bonds, n_anchors, broken; /* broken: total since init */
     double dt_springs, dt_species;   /* [s] limits of the last step */
+    double nu_solid, dt_solid;       /* [m^2/s] the solids' viscosity of the
+                                        last step, [s] its viscous limit */
     sph_error err;            /* the last failure (sph_status.h) */
 } sph_thrombus;
 
@@ -204,7 +244,7 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
     if (!(th->d.act_dist > 0)) th->d.act_dist = s->d.dx;
     if (!(th->d.visc_factor > 0)) th->d.visc_factor = 100.0;
     if (!(th->d.k_ag > 0)) th->d.k_ag = 0.005;
-    if (th->d.cfl_solid == 0) th->d.cfl_solid = 0.1;
+    if (th->d.solid_re == 0) th->d.solid_re = 3.0;
     if (th->d.model < 0 || th->d.model > SPH_THROMBUS_NONE ||
         (st = sph_species_params_check(&th->sp)) != SPH_OK)
         return sph_error_set(&th->err, SPH_ERR_ARG, -1, "thrombus: init: bad desc (model %d) "
@@ -250,7 +290,8 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
     }
     memset(&th->dd, 0, sizeof th->dd);
     th->dd.dom = *sph_isph_domain(s);
-    th->dt_springs = th->dt_species = HUGE_VAL;
+    th->dt_springs = th->dt_species = th->dt_solid = HUGE_VAL;
+    th->nu_solid = th->nu0;
     return SPH_OK;
 }
 
@@ -363,6 +404,30 @@ static inline int sph__thrombus_species(sph_thrombus *th)
     return SPH_OK;
 }
 
+/* The clot's viscosity (springs model, desc.solid_re = Re_s > 0): solid
+ * particles get nu_s = max(nu, Umax dx / Re_s), Umax the largest speed of
+ * u^n, the others the fluid's nu; the Morris viscous term pairs them with
+ * (nu_i + nu_j), so the fluid's first layer on the clot sees about half of
+ * it. nu_s's viscous limit 0.1 h^2 / nu_s goes into th.dt_solid (and the
+ * dt control). Why: doc/thrombus_stability.md and "Stability" at the top. */
+static inline int sph__thrombus_solid_viscosity(sph_thrombus *th)
+{
+    sph_isph *s = th->s;
+    int i, n = s->n, any = 0;
+    double u2 = 0, nus;
+    for (i = 0; i < n; i++) {
+        double v = s->u[i][0] * s->u[i][0] + s->u[i][1] * s->u[i][1] + s->u[i][2] * s->u[i][2];
+        if (v > u2) u2 = v;
+        any |= th->solid[i];
+    }
+    nus = sqrt(u2) * s->d.dx / th->d.solid_re;
+    if (nus < th->nu0) nus = th->nu0;
+    for (i = 0; i < n; i++) s->nuv[i] = th->solid[i] ? nus : th->nu0;
+    th->nu_solid = nus;
+    th->dt_solid = any && nus > 0 ? 0.1 * s->h * s->h / nus : HUGE_VAL;
+    return SPH_OK;
+}
+
 /* Remaps the network after the solver's removals / insertions. */
 static inline int sph__thrombus_remap(sph_thrombus *th)
 {
@@ -384,6 +449,7 @@ static inline int sph_thrombus_step(sph_thrombus *th)
     /* the step's caps from the last step's figures */
     st = sph__thrombus_cap_dt(th, th->dt_species, "species diffusion");
     if (st == SPH_OK && !th->d.no_spring_dt) st = sph__thrombus_cap_dt(th, th->dt_springs, "spring");
+    if (st == SPH_OK) st = sph__thrombus_cap_dt(th, th->dt_solid, "solid viscosity");
     if (st == SPH_OK && th->n_solid > 0 && th->d.cfl_solid > 0 && s->umax > 0)
         st = sph__thrombus_cap_dt(th, th->d.cfl_solid * s->d.dx / s->umax, "CFL solid");
     if (st != SPH_OK) return st;
@@ -425,11 +491,14 @@ static inline int sph_thrombus_step(sph_thrombus *th)
         if (st != SPH_OK)
             return sph_error_set(&th->err, st, -1, "thrombus: spring forces at step %ld (t = %g "
                                  "s): %s", s->step, s->t, sph_status_str(st));
+        if (st == SPH_OK && th->d.model == SPH_THROMBUS_SPRINGS && th->d.solid_re > 0)
+            st = sph__thrombus_solid_viscosity(th);
     } else if (th->d.model == SPH_THROMBUS_VISCOUS) {
         for (i = 0; i < n; i++) s->nuv[i] = th->solid[i] ? th->d.visc_factor * th->nu0 : th->nu0;
     }
     if (!th->d.no_spring_dt && (st = sph__thrombus_cap_dt(th, th->dt_springs, "spring")) != SPH_OK)
         return st;
+    if ((st = sph__thrombus_cap_dt(th, th->dt_solid, "solid viscosity")) != SPH_OK) return st;
     /* ACTIONS 1-2, over the dt the springs left. */
     if (th->d.species >= 0) {
         st = sph__thrombus_species(th);

@@ -9,7 +9,8 @@
  *     downstream by many dx; both asserted;
  *   - dt control: a stiff clot (E = 5 kPa, set vibrating with random
  *     velocities of 1 mm/s) runs stably with the springs in the dt
- *     control (the clot CFL cap of sph_thrombus.h off in both runs), and
+ *     control (the clot CFL cap and the clot viscosity of sph_thrombus.h
+ *     off in both runs), and
  *     the same run without them (the flow's own dt, above the network's
  *     limit) blows up; both asserted;
  *   - the earlier approaches: with the viscous and the aggregation models
@@ -67,7 +68,10 @@ static run_out run(int model, double g, double E, double kick, int no_dt, int st
     memset(&td, 0, sizeof td);
     td.model = model; td.species = -1; td.E = E; td.no_spring_dt = no_dt;
     td.injured_region = 5; td.act_dist = 2.5 * dx;
-    if (no_dt || kick) td.cfl_solid = -1; /* the spring limit alone, with and without */
+    if (no_dt || kick) { /* the spring limit alone, with and without: no clot CFL cap, */
+        td.cfl_solid = -1; /* and no clot viscosity (its damping grows with Umax and */
+        td.solid_re = -1;  /* would hide the network's explicit limit) */
+    }
     if (r.st == SPH_OK) r.st = sph_thrombus_init(&th, &td, &s);
     if (r.st != SPH_OK) { printf("  init: %s %s\n", s.err.msg, th.err.msg); return r; }
     for (i = 0; i < n; i++)
