@@ -11,7 +11,7 @@
  *     runs away before t = 0.4 s (SPH_ERR_UNSTABLE past 20 U, or the PPE
  *     breaking down), the fluid past 2 U first; asserted. Also at the old
  *     cap CFL 0.1 (cfl_solid): the cap is no bound;
- *   - new (the clot viscosity nu_s = Umax dx / Re_s, Re_s = 5, the
+ *   - new (the clot viscosity nu_s = Umax dx / Re_s, Re_s = 3, the
  *     default): reaches t = 0.4 s with the fluid's speed below 2 U at every
  *     step and the clot's energy (kinetic + springs) below 0.5 M U^2, M the
  *     clot's mass: the whole clot moving at the centreline speed; asserted.
@@ -132,8 +132,8 @@ int main(void)
         CHECK(nw.umax_f < 2 * U);
         CHECK(nw.e_clot < 0.5 * nw.m_clot * U * U);
         CHECK(nw.n_clot == CW * CH);
-        /* its viscous limit 0.1 h^2 / nu_s is above the CFL step: the solver's
-         * dt (1e-6 s: below the smallest step but the last, which lands on t_end) */
+        /* its viscous limit 0.1 h^2 / nu_s stays above the steps taken (the
+         * last, cut to land on t_end, left out): it never binds at CFL 0.25 */
         printf("  %s: smallest dt %.3g s, smallest solid-viscosity limit %.3g s\n", names[k],
                nw.dt_min, nw.dt_solid_min);
         CHECK(nw.dt_solid_min > nw.dt_min);
