@@ -105,7 +105,7 @@
  * in the 2D channel at any CFL, with or without nu_s, by a void opening
  * next to the wall (a particle left without neighbours: the PPE gets a
  * second null space and CG diverges) or a solid particle pushed through
- * the wall.
+ * the wall (the injured pipe at E = 20, 200 and 2000 Pa holds to 0.4 s).
  *
  * Earlier approaches (the species still run if desc.species, but nothing
  * switches by species): a particle that comes within act_dist of the
