@@ -8,6 +8,7 @@
  * Use: a driver: init and attach as for a fresh run, load, save between steps
  *     #include "sph/sph_restart.h"
  *     sph_isph s; sph_isph_desc d = {0}; sph_error err;
+ *     sph_ckpt_writer last = {0};                           // the last good state
  *     double *tag = (double *)calloc(8, sizeof *tag);      // an attached array
  *     int st;
  *     d.dim = 2; d.dx = 1e-4; d.nu = 1e-6; d.periodic[0] = d.periodic[1] = 1;
@@ -17,14 +18,23 @@
  *     st = sph_restart_load_isph("run.ckpt", &s, &err);    // instead of filling x, u
  *     if (st != SPH_OK)                                     // no file, or refused:
  *         fprintf(stderr, "restart: %s\n", err.msg);       // err.msg says why
- *     // ... sph_isph_step(&s) ... then, every so many steps:
- *     if (st == SPH_OK && sph_restart_save_isph("run.ckpt", &s, &err) != SPH_OK)
- *         fprintf(stderr, "checkpoint: %s\n", err.msg);
- *     sph_isph_free(&s); free(tag);
+ *     while (st == SPH_OK && s.step < 100) {
+ *         st = sph_restart_snapshot_isph(&last, &s);        // in memory, before the step
+ *         if (st == SPH_OK) st = sph_isph_step(&s);
+ *         if (st != SPH_OK && sph_ckpt_save_mem(&last, "last_good.ckpt", &err) == SPH_OK)
+ *             fprintf(stderr, "%s (its start: last_good.ckpt)\n", s.err.msg);
+ *         if (st == SPH_OK && s.step % 10 == 0)             // a checkpoint interval
+ *             st = sph_restart_save_isph("run.ckpt", &s, &err);
+ *     }
+ *     sph_ckpt_free_mem(&last); sph_isph_free(&s); free(tag);
+ * The snapshot copies the saved arrays each step (no hashing: the checksum
+ * is computed when sph_ckpt_save_mem writes it); loading last_good.ckpt
+ * gives the state the failed step started from, e.g. for a last frame.
  * With the thrombus model: sph_restart_save_thrombus(path, &th, &err) and
  * sph_restart_load_thrombus(path, &th, &err) (th.s the solver, both
  * initialised and attached as for a fresh run) keep the solver, the
- * species, the solid flags and the spring network in one file.
+ * species, the solid flags and the spring network in one file;
+ * sph_restart_snapshot_thrombus(&last, &th) is the last good state of both.
  *
  * What is saved (what the next step reads; sph_isph.h's begin / finish):
  *   solver: t, dt, dt_reason, step, next_id, the fluid rows 0..n-1 of x,
@@ -160,6 +170,11 @@ typedef struct sph_ckpt_writer {
     char *path, *tmp;   /* the target and PATH.tmp (owned) */
     uint64_t hash, nrec;
     int failed;         /* a write failed: close removes the .tmp */
+    /* In memory (sph_ckpt_open_mem): the file's bytes up to the end
+     * marker, kept (and reused) until sph_ckpt_free_mem. */
+    int to_mem, done;
+    unsigned char *mem;
+    size_t mem_len, mem_cap;
     sph_error err;
 } sph_ckpt_writer;
 
@@ -175,18 +190,43 @@ static inline int sph__ckpt_put_bytes(sph_ckpt_writer *w, const void *p, size_t 
 {
     if (w->failed) return w->err.status;
     if (n == 0) return SPH_OK;
+    if (w->to_mem) { /* hashed when saved */
+        if (w->mem_len + n > w->mem_cap) {
+            size_t c = w->mem_cap + w->mem_cap / 2 > w->mem_len + n ? w->mem_cap + w->mem_cap / 2
+                                                                    : w->mem_len + n + 4096;
+            unsigned char *q = (unsigned char *)realloc(w->mem, c);
+            if (!q) {
+                w->failed = 1;
+                return sph_error_set(&w->err, SPH_ERR_NOMEM, (long)w->nrec, "checkpoint in memory "
+                                     "(%s): out of memory for %lu bytes", what, (unsigned long)c);
+            }
+            w->mem = q;
+            w->mem_cap = c;
+        }
+        memcpy(w->mem + w->mem_len, p, n);
+        w->mem_len += n;
+        return SPH_OK;
+    }
     errno = 0;
     if (fwrite(p, 1, n, w->f) != n) return sph__ckpt_wfail(w, what);
     w->hash = sph__ckpt_fnv(w->hash, p, n);
     return SPH_OK;
 }
 
-/* Starts a checkpoint at path: opens path.tmp and writes the header. On
- * failure w holds nothing (w.err says why). */
-static inline int sph_ckpt_open_write(sph_ckpt_writer *w, const char *path)
+static inline void sph__ckpt_header(sph_ckpt_writer *w)
 {
     uint32_t v[2];
     double one = 1.0;
+    v[0] = SPH_CKPT_VERSION;
+    v[1] = 0x01020304u;
+    sph__ckpt_put_bytes(w, SPH__CKPT_MAGIC, 8, "header");
+    sph__ckpt_put_bytes(w, v, sizeof v, "header");
+    sph__ckpt_put_bytes(w, &one, sizeof one, "header");
+}
+
+/* Opens path.tmp (w zeroed first). */
+static inline int sph__ckpt_open_tmp(sph_ckpt_writer *w, const char *path)
+{
     size_t len;
     memset(w, 0, sizeof *w);
     sph_error_clear(&w->err);
@@ -211,12 +251,51 @@ static inline int sph_ckpt_open_write(sph_ckpt_writer *w, const char *path)
         return SPH_ERR_IO;
     }
     w->hash = SPH__CKPT_FNV0;
-    v[0] = SPH_CKPT_VERSION;
-    v[1] = 0x01020304u;
-    sph__ckpt_put_bytes(w, SPH__CKPT_MAGIC, 8, "header");
-    sph__ckpt_put_bytes(w, v, sizeof v, "header");
-    sph__ckpt_put_bytes(w, &one, sizeof one, "header");
+    return SPH_OK;
+}
+
+/* Starts a checkpoint at path: opens path.tmp and writes the header. On
+ * failure w holds nothing (w.err says why). */
+static inline int sph_ckpt_open_write(sph_ckpt_writer *w, const char *path)
+{
+    int st = sph__ckpt_open_tmp(w, path);
+    if (st != SPH_OK) return st;
+    sph__ckpt_header(w);
     return w->failed ? w->err.status : SPH_OK;
+}
+
+/* Starts a checkpoint in memory (the last good state of a run, taken
+ * before each step and written only when a step fails): w zeroed before
+ * its first use ({0}), then reused, its buffer kept. Records as for a
+ * file (sph_ckpt_put), then sph_ckpt_close_mem, sph_ckpt_save_mem. */
+static inline int sph_ckpt_open_mem(sph_ckpt_writer *w)
+{
+    unsigned char *mem = w->to_mem ? w->mem : NULL;
+    size_t cap = w->to_mem ? w->mem_cap : 0;
+    memset(w, 0, sizeof *w);
+    sph_error_clear(&w->err);
+    w->to_mem = 1;
+    w->mem = mem;
+    w->mem_cap = cap;
+    sph__ckpt_header(w);
+    return w->failed ? w->err.status : SPH_OK;
+}
+
+/* Ends a checkpoint in memory (commit 0: drops it). */
+static inline int sph_ckpt_close_mem(sph_ckpt_writer *w, int commit)
+{
+    if (!commit && !w->failed) {
+        w->failed = 1;
+        sph_error_set(&w->err, SPH_ERR_ARG, -1, "checkpoint in memory: dropped");
+    }
+    w->done = !w->failed;
+    return w->failed ? w->err.status : SPH_OK;
+}
+
+static inline void sph_ckpt_free_mem(sph_ckpt_writer *w)
+{
+    if (w->to_mem) free(w->mem);
+    memset(w, 0, sizeof *w);
 }
 
 /* Appends one record: count elements of elem bytes (type SPH_CKPT_*; the
@@ -230,7 +309,7 @@ static inline int sph_ckpt_put(sph_ckpt_writer *w, const char *name, int type, s
     long fixed = sph__ckpt_type_elem(type);
     size_t len = name ? strlen(name) : 0;
     if (w->failed) return w->err.status;
-    if (!w->f || len == 0 || len >= SPH_CKPT_NAME || fixed < 0 || (fixed > 0 && (long)elem != fixed) ||
+    if ((!w->f && !w->to_mem) || w->done || len == 0 || len >= SPH_CKPT_NAME || fixed < 0 || (fixed > 0 && (long)elem != fixed) ||
         elem == 0 || elem > 0xffffffffu || (count && !data) || (count && count > (size_t)-1 / elem)) {
         w->failed = 1;
         return sph_error_set(&w->err, SPH_ERR_ARG, (long)w->nrec, "checkpoint: bad record '%.48s' "
@@ -305,6 +384,27 @@ static inline int sph_ckpt_close_write(sph_ckpt_writer *w, int commit)
     if (st != SPH_OK || !commit) remove(w->tmp);
     free(w->path); free(w->tmp);
     w->path = w->tmp = NULL;
+    return st;
+}
+
+/* Writes a checkpoint held in memory (closed by sph_ckpt_close_mem) to
+ * path, atomically as sph_ckpt_close_write does. */
+static inline int sph_ckpt_save_mem(const sph_ckpt_writer *m, const char *path, sph_error *err)
+{
+    sph_ckpt_writer w;
+    int st;
+    if (!m->to_mem || !m->done) {
+        st = sph_error_set(err, SPH_ERR_ARG, -1, "checkpoint in memory: %s", m->to_mem ?
+                           (m->failed ? m->err.msg : "not closed") : "none taken");
+        return st;
+    }
+    st = sph__ckpt_open_tmp(&w, path);
+    if (st == SPH_OK) {
+        sph__ckpt_put_bytes(&w, m->mem, m->mem_len, "data");
+        w.nrec = m->nrec;
+        st = sph_ckpt_close_write(&w, 1);
+    }
+    if (err) *err = w.err;
     return st;
 }
 
@@ -1037,19 +1137,48 @@ static inline int sph__restart_thrombus(sph_ckpt_reader *r, sph_thrombus *th, lo
 /* ------------------------------------------------------------------ */
 /* The two-call face                                                    */
 
+/* The records of the solver s and, if th is not NULL, of the thrombus
+ * model (th.s = s) after a "kind" record. */
+static inline int sph__restart_put_all(sph_ckpt_writer *w, const sph_isph *s,
+                                       const sph_thrombus *th)
+{
+    int st;
+    sph_ckpt_put_str(w, "kind", th ? "isph+thrombus" : "isph");
+    st = sph_restart_put_isph(w, s);
+    if (st == SPH_OK && th) st = sph_restart_put_thrombus(w, th);
+    if (st != SPH_OK) w->failed = 1;
+    return st;
+}
+
 /* Saves the solver's whole state to path (atomically: above). */
 static inline int sph_restart_save_isph(const char *path, const sph_isph *s, sph_error *err)
 {
     sph_ckpt_writer w;
     int st = sph_ckpt_open_write(&w, path);
-    if (st == SPH_OK) {
-        sph_ckpt_put_str(&w, "kind", "isph");
-        st = sph_restart_put_isph(&w, s);
-        if (st != SPH_OK && !w.failed) { w.failed = 1; }
-        st = sph_ckpt_close_write(&w, st == SPH_OK);
-    }
+    if (st == SPH_OK) st = sph_ckpt_close_write(&w, sph__restart_put_all(&w, s, NULL) == SPH_OK);
     if (err) *err = w.err;
     return st;
+}
+
+/* The last good state, in memory: sph_restart_snapshot_isph(&m, &s) (or
+ * _thrombus) before each step, and when a step fails sph_ckpt_save_mem(&m,
+ * path, &err) writes the state the failed step started from (then
+ * sph_restart_load_isph(path, ...) gives it back, e.g. for a last frame);
+ * sph_ckpt_free_mem(&m) at the end. m starts zeroed ({0}); its buffer is
+ * reused from step to step (a copy of the saved arrays, no hashing: the
+ * checksum is computed by sph_ckpt_save_mem). */
+static inline int sph_restart_snapshot_isph(sph_ckpt_writer *m, const sph_isph *s)
+{
+    int st = sph_ckpt_open_mem(m);
+    if (st == SPH_OK) st = sph__restart_put_all(m, s, NULL);
+    return sph_ckpt_close_mem(m, st == SPH_OK);
+}
+
+static inline int sph_restart_snapshot_thrombus(sph_ckpt_writer *m, const sph_thrombus *th)
+{
+    int st = sph_ckpt_open_mem(m);
+    if (st == SPH_OK) st = sph__restart_put_all(m, th->s, th);
+    return sph_ckpt_close_mem(m, st == SPH_OK);
 }
 
 /* Loads the state saved by sph_restart_save_isph into s, initialised with
@@ -1072,13 +1201,8 @@ static inline int sph_restart_save_thrombus(const char *path, const sph_thrombus
 {
     sph_ckpt_writer w;
     int st = sph_ckpt_open_write(&w, path);
-    if (st == SPH_OK) {
-        sph_ckpt_put_str(&w, "kind", "isph+thrombus");
-        st = sph_restart_put_isph(&w, th->s);
-        if (st == SPH_OK) st = sph_restart_put_thrombus(&w, th);
-        if (st != SPH_OK && !w.failed) { w.failed = 1; }
-        st = sph_ckpt_close_write(&w, st == SPH_OK);
-    }
+    if (st == SPH_OK)
+        st = sph_ckpt_close_write(&w, sph__restart_put_all(&w, th->s, th) == SPH_OK);
     if (err) *err = w.err;
     return st;
 }

@@ -16,6 +16,9 @@
  *     t, dt, dt_reason, step, the seeds and the counts bit for bit
  *     (memcmp); a restart that drops the PPE's warm start psi or the AB2
  *     history lap_old is not bit-identical (so the comparison can fail);
+ *     a snapshot in memory before every step holds the last good state
+ *     when a step fails (Umax past u_blowup), and a run from it is the
+ *     uninterrupted one;
  *     a checkpoint with a record missing, one of the wrong size, or of a
  *     case with other attached arrays is refused and leaves the solver
  *     untouched;
@@ -309,8 +312,9 @@ static int copy_ckpt(const char *from, const char *to, const char *drop, const c
 
 static void solver(void)
 {
-    enum { N = 60, K = 25 };
+    enum { N = 60, K = 25, J = 40 };
     char p[512], q[600];
+    sph_ckpt_writer mem = {0};
     run A, B, C;
     sph_error err;
     double (*x0)[3];
@@ -354,6 +358,34 @@ static void solver(void)
     printf("  restart at step %d of %d bit-identical: %s; without psi's warm start: %s; without "
            "lap_old: %s\n", K, N, v ? "yes" : "NO", same_psi ? "yes" : "no", same_lap ? "yes" : "no");
     CHECK(!same_psi && !same_lap);
+    /* the last good state: a snapshot in memory before every step; step
+     * J + 1 blows up (u_blowup set below Umax), the snapshot of step J is
+     * written, and a run from it is the uninterrupted one */
+    CHECK_EQ_INT(run_init(&C), SPH_OK);
+    for (st = SPH_OK, v = 1; st == SPH_OK;) {
+        v &= sph_restart_snapshot_isph(&mem, &C.s) == SPH_OK;
+        if (C.s.step == J) C.s.d.u_blowup = 0.5 * C.s.umax;
+        st = run_step(&C);
+    }
+    printf("  (expected) %s\n", C.s.err.msg);
+    CHECK(v);
+    CHECK_EQ_INT(st, SPH_ERR_UNSTABLE);
+    CHECK_EQ_INT(C.s.step, J + 1); /* (the failed step counted itself) */
+    snprintf(q, sizeof q, "%s.last", p);
+    st = sph_ckpt_save_mem(&mem, q, &err);
+    if (st != SPH_OK) printf("  %s\n", err.msg);
+    CHECK_EQ_INT(st, SPH_OK);
+    printf("  last good state: %lu bytes in memory, step %ld\n", (unsigned long)mem.mem_len, (long)J);
+    sph_ckpt_free_mem(&mem);
+    run_free(&C);
+    CHECK_EQ_INT(run_init(&C), SPH_OK);
+    CHECK_EQ_INT(sph_restart_load_isph(q, &C.s, &err), SPH_OK);
+    CHECK_EQ_INT(C.s.step, J);
+    CHECK_EQ_INT(run_steps(&C, N - J), SPH_OK);
+    CHECK(same_isph(&A.s, &C.s));
+    run_free(&C);
+    remove(q);
+    CHECK_EQ_INT(sph_ckpt_save_mem(&mem, q, &err), SPH_ERR_ARG); /* none taken */
     /* refused checkpoints leave the solver as it was */
     CHECK_EQ_INT(run_init(&C), SPH_OK);
     x0 = (double (*)[3])malloc((size_t)C.s.n * sizeof *x0);
