@@ -309,7 +309,8 @@ static inline int sph_ckpt_put(sph_ckpt_writer *w, const char *name, int type, s
     long fixed = sph__ckpt_type_elem(type);
     size_t len = name ? strlen(name) : 0;
     if (w->failed) return w->err.status;
-    if ((!w->f && !w->to_mem) || w->done || len == 0 || len >= SPH_CKPT_NAME || fixed < 0 || (fixed > 0 && (long)elem != fixed) ||
+    if ((!w->f && !w->to_mem) || w->done || len == 0 || len >= SPH_CKPT_NAME || fixed < 0 ||
+        (fixed > 0 && (long)elem != fixed) ||
         elem == 0 || elem > 0xffffffffu || (count && !data) || (count && count > (size_t)-1 / elem)) {
         w->failed = 1;
         return sph_error_set(&w->err, SPH_ERR_ARG, (long)w->nrec, "checkpoint: bad record '%.48s' "
@@ -765,6 +766,45 @@ static inline int sph__restart_fit(sph_ckpt_reader *r, const char *fmt, long a, 
     return sph_error_set(&r->err, SPH_ERR_ARG, -1, fmt, a, b);
 }
 
+/* The checkpoint's values that index arrays: new_of_old in [-1, n), the
+ * seeds on inlet ports. */
+static inline int sph__restart_check_index(sph_ckpt_reader *r, const sph_isph *s,
+                                           const sph__restart_isph *q)
+{
+    long m = (long)q->n_old > q->nseed ? (long)q->n_old : q->nseed, k;
+    int32_t *v = (int32_t *)malloc(((size_t)m + 1) * sizeof *v);
+    int st;
+    if (!v) return sph_error_set(&r->err, SPH_ERR_NOMEM, -1, "restart: out of memory");
+    st = sph_ckpt_read(r, sph_ckpt_find(r, "isph.new_of_old"), v);
+    for (k = 0; st == SPH_OK && k < (long)q->n_old; k++)
+        if (v[k] < -1 || v[k] >= q->n)
+            st = sph_error_set(&r->err, SPH_ERR_PARSE, -1, "restart: new_of_old[%ld] = %ld out of "
+                               "range", k, (long)v[k]);
+    if (st == SPH_OK && s->open) st = sph_ckpt_read(r, q->nseed_rec, v);
+    for (k = 0; st == SPH_OK && s->open && k < q->nseed; k++)
+        if (v[k] < 0 || v[k] >= s->op.nport || s->op.port[v[k]].cond != SPH_MESH_INLET)
+            st = sph_error_set(&r->err, SPH_ERR_PARSE, -1, "restart: seed %ld on port %ld, not "
+                               "an inlet", k, (long)v[k]);
+    free(v);
+    return st;
+}
+
+/* The "kind" record: what was saved ("isph", "isph+thrombus"). */
+static inline int sph__restart_kind(sph_ckpt_reader *r, const char *want)
+{
+    char k[32];
+    const sph_ckpt_rec *rc = sph_ckpt_find(r, "kind");
+    memset(k, 0, sizeof k);
+    if (!rc || rc->type != SPH_CKPT_CHAR || rc->count == 0 || rc->count >= sizeof k)
+        return sph_error_set(&r->err, SPH_ERR_PARSE, -1, "restart: no record 'kind'");
+    if (sph_ckpt_read(r, rc, k) != SPH_OK) return r->err.status;
+    if (strcmp(k, want))
+        return sph_error_set(&r->err, SPH_ERR_ARG, -1, "restart: the checkpoint holds '%.20s', "
+                             "not '%s' (its loader: sph_restart_load_%s)", k, want,
+                             strcmp(k, "isph") ? "thrombus" : "isph");
+    return SPH_OK;
+}
+
 /* Checks every record the solver needs against s; fills q. Changes
  * nothing in s. */
 static inline int sph__restart_check_isph(sph_ckpt_reader *r, const sph_isph *s,
@@ -872,7 +912,7 @@ static inline int sph__restart_check_isph(sph_ckpt_reader *r, const sph_isph *s,
             !(q->nseed_rec = sph_ckpt_expect(r, "open.seed_port", SPH_CKPT_I32, 4, q->nseed)))
             return r->err.status;
     }
-    return SPH_OK;
+    return sph__restart_check_index(r, s, q);
 }
 
 /* Reads an f64 / i32 / u8 record into dst (its size checked before). */
@@ -901,20 +941,12 @@ static inline int sph__restart_apply_isph(sph_ckpt_reader *r, sph_isph *s,
     if (st == SPH_OK) st = sph_ckpt_read(r, q->cap_reason, cap_reason);
     if (st == SPH_OK) st = sph__restart_rd(r, "isph.id", id);
     if (st == SPH_OK) st = sph__restart_rd(r, "isph.new_of_old", map);
-    for (k = 0; st == SPH_OK && k < (int)q->n_old; k++)
-        if (map[k] < -1 || map[k] >= n)
-            st = sph_error_set(&r->err, SPH_ERR_PARSE, -1, "restart: new_of_old[%d] = %ld out of "
-                               "range", k, (long)map[k]);
     if (st == SPH_OK && s->open) {
         /* the seeds first: the one allocation */
         sph_open *o = &s->op;
         int32_t *sp = (int32_t *)malloc(((size_t)q->nseed + 1) * sizeof *sp);
         if (!sp) st = sph_error_set(&r->err, SPH_ERR_NOMEM, -1, "restart: out of memory");
         if (st == SPH_OK) st = sph_ckpt_read(r, q->nseed_rec, sp);
-        for (k = 0; st == SPH_OK && k < q->nseed; k++)
-            if (sp[k] < 0 || sp[k] >= o->nport || o->port[sp[k]].cond != SPH_MESH_INLET)
-                st = sph_error_set(&r->err, SPH_ERR_PARSE, -1, "restart: seed %d on port %ld, "
-                                   "not an inlet", k, (long)sp[k]);
         if (st == SPH_OK && q->nseed > o->cap_seed) {
             size_t c = (size_t)q->nseed;
             double (*x)[3] = (double (*)[3])realloc(o->seed, c * sizeof *x);
@@ -1187,10 +1219,9 @@ static inline int sph_restart_load_isph(const char *path, sph_isph *s, sph_error
 {
     sph_ckpt_reader r;
     int st = sph_ckpt_open_read(&r, path);
-    if (st == SPH_OK) {
-        st = sph_restart_get_isph(&r, s);
-        sph_ckpt_close_read(&r);
-    }
+    if (st == SPH_OK) st = sph__restart_kind(&r, "isph");
+    if (st == SPH_OK) st = sph_restart_get_isph(&r, s);
+    sph_ckpt_close_read(&r);
     if (err) *err = r.err;
     return st;
 }
@@ -1214,6 +1245,7 @@ static inline int sph_restart_load_thrombus(const char *path, sph_thrombus *th, 
     sph_ckpt_reader r;
     sph__restart_isph q;
     int st = sph_ckpt_open_read(&r, path);
+    if (st == SPH_OK) st = sph__restart_kind(&r, "isph+thrombus");
     if (st == SPH_OK) st = sph__restart_check_isph(&r, th->s, &q);
     if (st == SPH_OK) st = sph__restart_thrombus(&r, th, (long)q.n, 0);
     if (st == SPH_OK) {

@@ -310,6 +310,40 @@ static int copy_ckpt(const char *from, const char *to, const char *drop, const c
     return st;
 }
 
+/* Copies a checkpoint with one record's values changed (a valid file, its
+ * checksum recomputed): MUT_HUGE sets every element to 10^6 (i32, i64)
+ * or appends one (f64), MUT_THREE sets them to 3, MUT_TEXT writes "foo". */
+enum { MUT_HUGE, MUT_THREE, MUT_TEXT };
+static int copy_mut(const char *from, const char *to, const char *name, int how)
+{
+    sph_ckpt_reader r;
+    sph_ckpt_writer w;
+    int k, st = sph_ckpt_open_read(&r, from);
+    if (st != SPH_OK) return st;
+    st = sph_ckpt_open_write(&w, to);
+    for (k = 0; st == SPH_OK && k < r.nrec; k++) {
+        const sph_ckpt_rec *rc = &r.rec[k];
+        unsigned char *buf = (unsigned char *)malloc((size_t)((rc->count + 4) * rc->elem));
+        size_t cnt = (size_t)rc->count, i;
+        st = sph_ckpt_read(&r, rc, buf);
+        if (!strcmp(rc->name, name)) {
+            if (how == MUT_TEXT) { memcpy(buf, "foo", 4); cnt = 4; }
+            else if (rc->type == SPH_CKPT_F64) { memcpy(buf + cnt * 8, buf, 8); cnt++; }
+            for (i = 0; how != MUT_TEXT && i < cnt; i++) {
+                int64_t v = how == MUT_HUGE ? 1000000 : 3;
+                int32_t v32 = (int32_t)v;
+                if (rc->type == SPH_CKPT_I64) memcpy(buf + 8 * i, &v, 8);
+                if (rc->type == SPH_CKPT_I32) memcpy(buf + 4 * i, &v32, 4);
+            }
+        }
+        if (st == SPH_OK) st = sph_ckpt_put(&w, rc->name, rc->type, rc->elem, cnt, buf);
+        free(buf);
+    }
+    if (w.f) st = sph_ckpt_close_write(&w, st == SPH_OK);
+    sph_ckpt_close_read(&r);
+    return st;
+}
+
 static void solver(void)
 {
     enum { N = 60, K = 25, J = 40 };
@@ -402,6 +436,26 @@ static void solver(void)
     CHECK(sph_restart_load_isph(q, &C.s, &err) != SPH_OK);
     printf("  (expected) %s\n", err.msg);
     CHECK(C.s.step == 0 && C.s.t == 0 && !memcmp(x0, C.s.x, (size_t)C.s.n * sizeof *x0));
+    {
+        static const struct { const char *name; int how; const char *says; } bad[] = {
+            {"isph.n", MUT_HUGE, "n_max"}, {"isph.dim", MUT_THREE, "dim 3"},
+            {"isph.natt", MUT_THREE, "arrays attached"}, {"isph.n_old", MUT_HUGE, "n_old"},
+            {"isph.new_of_old", MUT_HUGE, "new_of_old"}, {"open.seed_port", MUT_HUGE, "inlet"},
+            {"isph.nuv", MUT_HUGE, "viscosity rows"}, {"kind", MUT_TEXT, "'foo'"},
+            {"open.port_geometry", MUT_HUGE, "open.port_geometry"}};
+        int b, refused = 0;
+        for (b = 0; b < (int)(sizeof bad / sizeof bad[0]); b++) {
+            CHECK_EQ_INT(copy_mut(p, q, bad[b].name, bad[b].how), SPH_OK);
+            st = sph_restart_load_isph(q, &C.s, &err);
+            if (st == SPH_OK || !strstr(err.msg, bad[b].says)) printf("  %s: %s\n", bad[b].name, err.msg);
+            refused += st != SPH_OK && strstr(err.msg, bad[b].says) != NULL && C.s.step == 0 &&
+                       !memcmp(x0, C.s.x, (size_t)C.s.n * sizeof *x0);
+            if (b == 4) printf("  (expected) %s\n", err.msg);
+        }
+        printf("  valid files of the wrong content refused, the solver untouched: %d of %d\n",
+               refused, b);
+        CHECK_EQ_INT(refused, b);
+    }
     run_free(&C);
     /* another attached array's size, or one array more */
     CHECK_EQ_INT(run_init(&C), SPH_OK);
@@ -500,7 +554,8 @@ static void thrombus(void)
     char p[512];
     trun A, B;
     sph_error err;
-    int st, v, nonet;
+    char q[600];
+    int st, v, nonet, k;
     dir_file(p, sizeof p, "th.ckpt");
     CHECK_EQ_INT(trun_init(&A, 1), SPH_OK);
     CHECK_EQ_INT(trun_steps(&A, N), SPH_OK);
@@ -530,20 +585,27 @@ static void thrombus(void)
     printf("  thrombus restart at step %d of %d bit-identical: %s; without the network: %s\n", K,
            N, v ? "yes" : "NO", nonet ? "yes" : "no");
     CHECK(!nonet);
-    /* the channel's solver refuses it: another case (dx, h) */
+    /* the solver's loader refuses it (what it holds), and a network that
+     * indexes particles past n */
     trun_free(&B);
-    CHECK_EQ_INT(trun_init(&B, 0), SPH_OK);
-    sph_thrombus_free(&B.th);
-    sph_isph_free(&B.s);
     {
         run C;
         CHECK_EQ_INT(run_init(&C), SPH_OK);
         CHECK_EQ_INT(sph_restart_load_isph(p, &C.s, &err), SPH_ERR_ARG);
         printf("  (expected) %s\n", err.msg);
-        CHECK(strstr(err.msg, "dx") != NULL && C.s.step == 0);
+        CHECK(strstr(err.msg, "sph_restart_load_thrombus") != NULL && C.s.step == 0);
         run_free(&C);
     }
-    sph_mesh2d_free(&B.w);
+    snprintf(q, sizeof q, "%s.bad", p);
+    for (k = 0; k < 2; k++) {
+        CHECK_EQ_INT(copy_mut(p, q, k ? "springs.anchor_i" : "springs.bond_ij", MUT_HUGE), SPH_OK);
+        CHECK_EQ_INT(trun_init(&B, 0), SPH_OK);
+        CHECK_EQ_INT(sph_restart_load_thrombus(q, &B.th, &err), SPH_ERR_PARSE);
+        printf("  (expected) %s\n", err.msg);
+        CHECK(strstr(err.msg, k ? "anchor" : "bond") && B.s.step == 0 && B.th.net.nbond == 0);
+        trun_free(&B);
+    }
+    remove(q);
     trun_free(&A);
     remove(p);
 }
