@@ -12,7 +12,8 @@
  *     zero-pressure outlet (particles inserted and removed), an attached
  *     2-species array updated between begin and finish and a per-particle
  *     viscosity that follows it; N steps uninterrupted against k steps,
- *     save, free everything, init afresh, load, N - k steps: every array,
+ *     save, free everything, init afresh, load (saved again: the same
+ *     bytes), N - k steps: every array,
  *     t, dt, dt_reason, step, the seeds and the counts bit for bit
  *     (memcmp); a restart that drops the PPE's warm start psi or the AB2
  *     history lap_old is not bit-identical (so the comparison can fail);
@@ -373,6 +374,17 @@ static void solver(void)
     if (st != SPH_OK) printf("  %s\n", err.msg);
     CHECK_EQ_INT(st, SPH_OK);
     CHECK_EQ_INT(B.s.step, K);
+    { /* saved again as loaded: the same bytes */
+        unsigned char *b1 = NULL, *b2 = NULL;
+        long n1, n2;
+        snprintf(q, sizeof q, "%s.again", p);
+        CHECK_EQ_INT(sph_restart_save_isph(q, &B.s, &err), SPH_OK);
+        n1 = file_read(p, &b1);
+        n2 = file_read(q, &b2);
+        CHECK(n1 > 0 && n1 == n2 && !memcmp(b1, b2, (size_t)n1));
+        free(b1); free(b2);
+        remove(q);
+    }
     CHECK_EQ_INT(run_steps(&B, N - K), SPH_OK);
     v = same_isph(&A.s, &B.s);
     CHECK(v);
