@@ -7,7 +7,9 @@
  *     older version and the other byte order are named as such; a writer
  *     killed mid-write (its .tmp closed, never renamed) leaves the
  *     previous checkpoint whole, and the next save replaces the stale
- *     .tmp; a save into a missing folder reports SPH_ERR_IO;
+ *     .tmp; a save into a missing folder, or onto a full disk (Linux: the
+ *     .tmp a link to /dev/full), reports SPH_ERR_IO and leaves the
+ *     previous checkpoint whole;
  *   - the solver: a 2D channel with a parabolic velocity inlet and a
  *     zero-pressure outlet (particles inserted and removed), an attached
  *     2-species array updated between begin and finish and a per-particle
@@ -29,14 +31,26 @@
  *     species, the solid flags, the bonds and anchors; a restart that
  *     drops the network is not bit-identical.
  */
+#if defined(__linux__) && !defined(_POSIX_C_SOURCE)
+#define _POSIX_C_SOURCE 200809L /* symlink(), for the full-disk case */
+#endif
 #include "sph/sph_restart.h"
 #include "tests/check.h"
+#if defined(__linux__)
+#include <unistd.h>
+#endif
 
-/* out: a path of the temporary folder (TMPDIR, or /tmp) */
+/* out: a path of the temporary folder (TMPDIR, or /tmp), the process id
+ * in it where there is one (runs of other builds or checkouts at once) */
 static char *dir_file(char *out, size_t size, const char *name)
 {
     const char *d = getenv("TMPDIR");
-    snprintf(out, size, "%s/sph_restart_test_%s", d && d[0] ? d : "/tmp", name);
+#if defined(__linux__)
+    long id = (long)getpid();
+#else
+    long id = 0;
+#endif
+    snprintf(out, size, "%s/sph_restart_test_%ld_%s", d && d[0] ? d : "/tmp", id, name);
     return out;
 }
 
@@ -186,6 +200,28 @@ static void container(void)
     sph_ckpt_close_read(&r);
     snprintf(cut, sizeof cut, "%s.tmp", p);
     CHECK(fopen(cut, "rb") == NULL); /* renamed away */
+#if defined(__linux__)
+    /* a full disk: PATH.tmp a link to /dev/full (every write fails with
+     * ENOSPC); the error is reported and PATH stays the previous file */
+    snprintf(cut, sizeof cut, "%s.tmp", p);
+    remove(cut);
+    if (symlink("/dev/full", cut) == 0) {
+        st = write_small(p);
+        printf("  (expected) full disk: status %d\n", st);
+        CHECK_EQ_INT(st, SPH_ERR_IO);
+        CHECK(sph_ckpt_open_read(&r, p) == SPH_OK && r.nrec == 6);
+        sph_ckpt_close_read(&r);
+        CHECK(fopen(cut, "rb") == NULL); /* the .tmp (here the link) removed */
+        if (symlink("/dev/full", cut) == 0) {
+            CHECK_EQ_INT(sph_ckpt_open_write(&w, p), SPH_OK);
+            sph_ckpt_put(&w, "a", SPH_CKPT_F64, 8, 5, a);
+            st = sph_ckpt_close_write(&w, 1);
+            printf("  (expected) %s\n", w.err.msg);
+            CHECK(st == SPH_ERR_IO && strstr(w.err.msg, "No space") != NULL);
+        }
+        remove(cut);
+    }
+#endif
     dir_file(other, sizeof other, "no_such_dir/x.ckpt");
     CHECK_EQ_INT(write_small(other), SPH_ERR_IO);
     CHECK_EQ_INT(sph_ckpt_open_write(&w, other), SPH_ERR_IO);
