@@ -238,6 +238,9 @@ typedef struct sph_isph_desc {
     int ppe_max_iter;     /* (0: 2000) */
     double u_blowup;      /* [m/s] Umax above this stops the run (0: none) */
     int mirror_cap;       /* mirrors the arrays can hold (0: n) */
+    int mirror_corners;   /* 1: corner images at concave right-angled
+                             corners of no-slip walls (sph_mirror.h desc
+                             corners); 0: none, the thesis's rule */
     double rho;           /* [kg/m^3] density, for p = rho psi (0: 1000) */
     const sph_mesh *mesh;     /* 3D walls, or NULL */
     const sph_mesh2d *mesh2d; /* 2D walls, or NULL */
@@ -402,6 +405,7 @@ static inline int sph__isph_init(sph_isph *s, const sph_isph_desc *d, int n)
         sph_mirror_desc md;
         memset(&md, 0, sizeof md);
         md.h = s->h;
+        md.corners = s->d.mirror_corners;
         sph_mirror_init(&s->sm);
         st = s->d.mesh ? sph_mirror_setup(&s->sm, &md, s->d.mesh)
                        : sph_mirror_setup2d(&s->sm, &md, s->d.mesh2d);
@@ -499,7 +503,12 @@ static inline void sph__isph_tick(sph_isph *s, int ph, double *t0)
 }
 
 /* The solver's own limits on dt [s] for the velocities' maximum umax
- * [m/s] (MODEL.md section 3, step 6): CFL desc.cfl dx / Umax; viscous
+ * [m/s] (MODEL.md section 3, step 6): CFL desc.cfl dx / Umax, Umax at
+ * least the fastest no-slip or slip wall's speed |u_w| (a lid started
+ * from rest drags its neighbours at u_w from the first step; without it
+ * the first dt of a 2D driven box at Re 1000, 60 across, came from the
+ * viscous limit alone, 11 CFL steps long, and a corner particle left
+ * the box: tests/test_isph_cavity.c); viscous
  * 0.1 h^2 / max nu_i over the per-particle viscosity (a case may raise
  * it); body force 0.25 sqrt(h / |g|); desc.dt_max. Returns the smallest
  * (HUGE_VAL: none binds) and sets *why (if not NULL) to its name. */
@@ -508,6 +517,14 @@ static inline double sph__isph_limits(const sph_isph *s, double umax, const char
     double nu = s->d.nu, dt = HUGE_VAL, gm = sqrt(s->d.g[0] * s->d.g[0] + s->d.g[1] * s->d.g[1] +
                                     s->d.g[2] * s->d.g[2]);
     const char *w = NULL;
+    int k;
+    for (k = 0; s->walls && k < s->sm.nwall; k++) {
+        const sph_mirror_wall *mw = &s->sm.w[k];
+        double v = sqrt(mw->uw[0] * mw->uw[0] + mw->uw[1] * mw->uw[1] + mw->uw[2] * mw->uw[2]);
+        if ((mw->cond == SPH_MESH_ADHERENCE || mw->cond == SPH_MESH_VELOCITY ||
+             mw->cond == SPH_MESH_SLIP) && v > umax)
+            umax = v;
+    }
     if (umax > 0) { dt = s->d.cfl * s->d.dx / umax; w = "CFL"; }
     if (s->nuv) {
         int i;

@@ -1,7 +1,7 @@
 /* sph_mesh2d.h - segment walls (2D): the outline struct, construction,
  * geometry (lines, normals, lengths, area, foot points, distances, winding
  * number), checks, and the 2D cases' outlines (polyline, rectangular
- * channel, periodic channel, backward-facing step).
+ * channel, periodic channel, backward-facing step, lid-driven box).
  *
  * Needs sph_mesh.h (conditions, region tags, check bits, error helpers) and
  * sph_status.h (same directory); otherwise libc and libm only. Every
@@ -30,7 +30,7 @@
  * MODEL.md section 4.
  *
  * History: 2026-12 first version (in sph_mesh.h); 2026-12 own header,
- * errors in the common sph_error.
+ * errors in the common sph_error; 2026-12 sph_mesh2d_build_lid_box.
  */
 #ifndef SPH_MESH2D_H
 #define SPH_MESH2D_H
@@ -393,6 +393,42 @@ static inline int sph_mesh2d_build_step(double l1, double l2, double hin, double
     return st;
 }
 
+
+/* Region tag of a driven box's moving lid (the other walls: WALL). */
+#ifndef SPH_MESH_REGION_LID
+#define SPH_MESH_REGION_LID 5
+#endif
+
+/* Closed box [x0, x1] x [y0, y1] [m] driven by its lid (the lid-driven
+ * cavity), segments <= h [m]: the top y = y1 slides along itself at ulid
+ * [m/s] (+x), as a prescribed wall velocity (SPH_MESH_VELOCITY, val =
+ * (ulid, 0, 0), region SPH_MESH_REGION_LID); the bottom and the sides are
+ * fixed no-slip walls (ADHERENCE, region WALL). The lid's nodes do not
+ * move: only its tangential velocity enters, through the no-slip mirror
+ * rule u' = 2 u_w - u (sph_mirror.h). Corners: nodes shared by the lid and
+ * the sides (the velocity jumps there, as in every lid-driven cavity). No
+ * inlet or outlet: the pressure is fixed up to a constant (sph_ppe.h
+ * projects the null space). m must be empty; on failure it is freed. */
+static inline int sph_mesh2d_build_lid_box(double x0, double y0, double x1, double y1,
+                                           double h, double ulid, sph_mesh2d *m)
+{
+    double p[4][2];
+    int cond[4] = {SPH_MESH_ADHERENCE, SPH_MESH_ADHERENCE, SPH_MESH_VELOCITY,
+                   SPH_MESH_ADHERENCE};
+    int reg[4] = {SPH_MESH_REGION_WALL, SPH_MESH_REGION_WALL, SPH_MESH_REGION_LID,
+                  SPH_MESH_REGION_WALL};
+    int st, s;
+    sph_mesh2d_init(m);
+    if (!(x1 > x0) || !(y1 > y0) || !(h > 0) || !isfinite(ulid)) return SPH_ERR_ARG;
+    p[0][0] = x0; p[0][1] = y0; p[1][0] = x1; p[1][1] = y0;
+    p[2][0] = x1; p[2][1] = y1; p[3][0] = x0; p[3][1] = y1;
+    st = sph_mesh2d_add_polyline(m, 4, (const double (*)[2])p, 1, h, cond, reg);
+    for (s = 0; !st && s < m->ns; s++)
+        if (m->region[s] == SPH_MESH_REGION_LID) m->val[s][0] = ulid;
+    if (!st) st = sph_mesh2d_check(m, 0, NULL);
+    if (st) sph_mesh2d_free(m);
+    return st;
+}
 
 /* Winding number of the outline at p (brute force, O(ns)): 1 inside. */
 static inline int sph_mesh2d_winding(const sph_mesh2d *m, const double p[3])

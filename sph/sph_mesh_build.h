@@ -1,5 +1,6 @@
-/* sph_mesh_build.h - triangle walls of the cases: box, sudden expansion,
- * pipe, open tube, sphere, and the pipe with a spherical aneurysm.
+/* sph_mesh_build.h - triangle walls of the cases: box, lid-driven box,
+ * sudden expansion, pipe, open tube, sphere, and the pipe with a spherical
+ * aneurysm.
  *
  * Needs sph_mesh.h and sph_status.h (same directory); otherwise libc and
  * libm only. Every function is static inline.
@@ -24,7 +25,8 @@
  * in a sudden expansion, 4.4 backward-facing step, 5.1.3 - 5.1.4
  * aneurysms); region flags as thesis Appendix A (0 inlet, 1 wall).
  *
- * History: 2026-12 first version (in sph_mesh.h); 2026-12 own header.
+ * History: 2026-12 first version (in sph_mesh.h); 2026-12 own header;
+ * 2026-12 sph_mesh_build_lid_box.
  */
 #ifndef SPH_MESH_BUILD_H
 #define SPH_MESH_BUILD_H
@@ -214,6 +216,41 @@ static inline int sph_mesh_build_box(const double lo[3], const double hi[3],
     if (st == SPH_OK) st = sph__mesh_finish_build(m, sqrt(size));
     if (st) sph_mesh_free(m);
     return st;
+}
+
+/* Region tag of a driven box's moving lid (the other walls: WALL). */
+#ifndef SPH_MESH_REGION_LID
+#define SPH_MESH_REGION_LID 5
+#endif
+
+/* Closed box [lo, hi] [m] driven by its lid (the 3D lid-driven cavity),
+ * faces split as sph_mesh_build_box: the top face z = hi[2] slides along
+ * itself at ulid [m/s] (ulid[2] must be 0: tangential), a prescribed wall
+ * velocity (SPH_MESH_VELOCITY, val = ulid, region SPH_MESH_REGION_LID);
+ * the five other faces are fixed no-slip walls (ADHERENCE, region WALL).
+ * The nodes do not move; the lid's velocity enters only through the
+ * no-slip mirror rule u' = 2 u_w - u (sph_mirror.h). No inlet or outlet:
+ * the pressure is fixed up to a constant (sph_ppe.h projects the null
+ * space). m must be empty; on failure it is freed. */
+static inline int sph_mesh_build_lid_box(const double lo[3], const double hi[3],
+                                         double h, const double ulid[3], sph_mesh *m)
+{
+    int t, k, st;
+    if (!ulid || !isfinite(ulid[0]) || !isfinite(ulid[1]) || ulid[2] != 0.0) {
+        sph_mesh_init(m);
+        return SPH_ERR_ARG;
+    }
+    st = sph_mesh_build_box(lo, hi, h, m);
+    if (st) return st;
+    /* the box's faces by their inward normals: the top one (n_z = -1) is
+     * the lid, every other face a fixed wall */
+    for (t = 0; t < m->nt; t++) {
+        int lid = m->plane[t][2] < -0.5;
+        m->cond[t] = lid ? SPH_MESH_VELOCITY : SPH_MESH_ADHERENCE;
+        m->region[t] = lid ? SPH_MESH_REGION_LID : SPH_MESH_REGION_WALL;
+        for (k = 0; k < 3; k++) m->val[t][k] = lid ? ulid[k] : 0.0;
+    }
+    return SPH_OK;
 }
 
 static inline int sph__mesh_nth(double r, double h)

@@ -61,9 +61,25 @@
  *   - concave edges and corners (fluid inside the angle, e.g. inside a box):
  *     one mirror per wall whose foot test passes: two at an edge, three at
  *     a box corner. The diagonal image (reflected in both planes) is NOT
- *     made: the thesis's rule makes none, so the kernel sum there is short
- *     by the part of the support behind both walls (measured in
- *     tests/test_mirror_wall.c).
+ *     made by default: the thesis's rule makes none, so the kernel sum
+ *     there is short by the part of the support behind both walls (2D box
+ *     corner, h = 1.3 dx: 4.6 %; 3D box corner 11.4 %, edge 4.4 %:
+ *     tests/test_isph_cavity.c; tests/test_mirror_wall.c). desc.corners =
+ *     1 adds corner images: for each pair (and, in 3D, triple) of mutually
+ *     orthogonal no-slip walls (ADHERENCE, VELOCITY) that both mirror S,
+ *     one more mirror at x_S - 2 sum_k d_k n_k (S reflected in each of
+ *     them), which continues a lattice across both walls: the kernel sum
+ *     at the corner is then the bulk's. Their fields: PPE Neumann (a = 1,
+ *     b = 0); a scalar 2 C_w - C when an odd number of its walls are
+ *     Dirichlet, else C (reflection in each wall in turn); the velocity u
+ *     for a pair, 2 mean(u_w) - u for a triple: the reflections in turn
+ *     give u + 2 (u_w2 - u_w1) in one order and its mirror in the other,
+ *     which agree when the walls move alike (u exactly for two walls at
+ *     rest); where they differ (a lid's corner, where the velocity jumps)
+ *     the image takes the mean of the orders. Corners with a slip wall,
+ *     an inlet or an outlet, and walls not at right angles, get no image.
+ *     A corner image records its first wall in sm.wall[k] and the others
+ *     in sm.wall2[k][0..1] (-1 for plain mirrors).
  *   - convex edges and corners (fluid outside the angle, the tip of a
  *     step): a particle whose foot point falls outside every wall gets no
  *     mirror; next to such an edge some mirrors of the two faces overlap.
@@ -156,7 +172,8 @@
  *
  * History: 2026-12 first version; 2026-12 errors as sph_error (was
  * sph_mirror_error), its count, wall and distance as sm.err_count,
- * sm.err_wall, sm.err_dist.
+ * sm.err_wall, sm.err_dist; 2026-12 corner images (desc.corners,
+ * sm.wall2).
  */
 #ifndef SPH_MIRROR_H
 #define SPH_MIRROR_H
@@ -206,6 +223,9 @@ typedef struct sph_mirror_desc {
     double cell;         /* [m] virtual-grid cell side (0: range) */
     double coplanar_tol; /* [-] planes this close are one (0: 1e-9) */
     int inlet_dirichlet; /* 0: inlet mirrors carry u_in; 1: 2 u_in - u */
+    int corners;         /* 1: corner images at concave right-angled corners
+                            of no-slip walls (below); 0: none, the thesis's
+                            rule */
 } sph_mirror_desc;
 
 /* One wall (triangle or segment) as the set keeps it (copied at setup). */
@@ -226,14 +246,17 @@ typedef struct sph_mirror {
     int n;              /* mirrors: rows x[n_fluid .. n_fluid + n - 1] */
     int n_fluid;        /* fluid particles of the last generate */
     int *src;           /* [n] generating fluid particle */
-    int *wall;          /* [n] triangle (3D) or segment (2D) index */
+    int *wall;          /* [n] triangle (3D) or segment (2D) index; of a
+                           corner image its first wall */
+    int (*wall2)[2];    /* [n] a corner image's second and third walls (-1:
+                           none); both -1 for a plain mirror */
     /* The last generate / escape check's figures (the sph_error names the
      * particle): */
     int err_count;      /* mirrors needed (CAPACITY) or particles escaped */
     int err_wall;       /* wall of the first escaped particle, -1 if none */
     double err_dist;    /* [m] its signed distance to that wall (ESCAPE: < 0) */
     /* Setup (read only). */
-    int dim, nwall, inlet_dirichlet;
+    int dim, nwall, inlet_dirichlet, corners;
     double h, range, tol;
     sph_mirror_wall *w; /* [nwall] */
     int nc[3], ncell;
@@ -254,7 +277,7 @@ static inline void sph_mirror_init(sph_mirror *sm) { memset(sm, 0, sizeof *sm); 
 /* Releases everything the set owns; leaves it in the init state. */
 static inline void sph_mirror_free(sph_mirror *sm)
 {
-    free(sm->src); free(sm->wall); free(sm->w); free(sm->cell_start);
+    free(sm->src); free(sm->wall); free(sm->wall2); free(sm->w); free(sm->cell_start);
     free(sm->cell_wall); free(sm->cell_type); free(sm->off);
     memset(sm, 0, sizeof *sm);
 }
@@ -307,8 +330,46 @@ static inline int sph__mirror_cell(const sph_mirror *sm, const double *p)
  * wall order and returns their number, or -1 (non-finite p), -2 (more than
  * SPH_MIRROR_MAX_PER_PARTICLE). The one function both passes of generate
  * call, so counting and filling cannot disagree. */
+static inline int sph__mirror_noslip(const sph_mirror_wall *w)
+{
+    return w->cond == SPH_MESH_ADHERENCE || w->cond == SPH_MESH_VELOCITY;
+}
+
+static inline int sph__mirror_orth(const sph_mirror *sm, int a, int b)
+{
+    return fabs(sph__mirror_dot(sm->w[a].n, sm->w[b].n)) <= 1e-6;
+}
+
+/* Corner images of p after its cnt plain mirrors (walls wl[0 .. cnt-1]):
+ * one per pair, and per triple (3D), of mutually orthogonal no-slip walls;
+ * wl[] takes the first wall, w2[] the others (-1). Returns the new count,
+ * or -2 past SPH_MIRROR_MAX_PER_PARTICLE. */
+static inline int sph__mirror_corner_images(const sph_mirror *sm, int cnt, int *wl,
+                                            double *dl, int (*w2)[2])
+{
+    int a, b, c, tot = cnt;
+    for (a = 0; a < cnt; a++) {
+        if (!sph__mirror_noslip(&sm->w[wl[a]])) continue;
+        for (b = a + 1; b < cnt; b++) {
+            if (!sph__mirror_noslip(&sm->w[wl[b]]) || !sph__mirror_orth(sm, wl[a], wl[b]))
+                continue;
+            if (tot == SPH_MIRROR_MAX_PER_PARTICLE) return -2;
+            wl[tot] = wl[a]; dl[tot] = dl[a]; w2[tot][0] = wl[b]; w2[tot][1] = -1; tot++;
+            for (c = b + 1; c < cnt; c++) {
+                if (!sph__mirror_noslip(&sm->w[wl[c]]) || !sph__mirror_orth(sm, wl[a], wl[c]) ||
+                    !sph__mirror_orth(sm, wl[b], wl[c]))
+                    continue;
+                if (tot == SPH_MIRROR_MAX_PER_PARTICLE) return -2;
+                wl[tot] = wl[a]; dl[tot] = dl[a];
+                w2[tot][0] = wl[b]; w2[tot][1] = wl[c]; tot++;
+            }
+        }
+    }
+    return tot;
+}
+
 static inline int sph__mirror_find(const sph_mirror *sm, const double *p,
-                                   int *wl, double *dl)
+                                   int *wl, double *dl, int (*w2)[2])
 {
     int c, k, cnt = 0;
     double tb = -1e-12; /* closed inside test, as sph_mesh_foot */
@@ -339,8 +400,9 @@ static inline int sph__mirror_find(const sph_mirror *sm, const double *p,
         }
         if (dup) continue;
         if (cnt == SPH_MIRROR_MAX_PER_PARTICLE) return -2;
-        wl[cnt] = wi; dl[cnt] = d; cnt++;
+        wl[cnt] = wi; dl[cnt] = d; w2[cnt][0] = w2[cnt][1] = -1; cnt++;
     }
+    if (sm->corners && cnt > 1) cnt = sph__mirror_corner_images(sm, cnt, wl, dl, w2);
     return cnt;
 }
 
@@ -509,6 +571,7 @@ static inline int sph__mirror_begin(sph_mirror *sm, const sph_mirror_desc *d,
     sm->range = d->range > 0 ? d->range : 2.0 * d->h;
     sm->tol = d->coplanar_tol > 0 ? d->coplanar_tol : 1e-9;
     sm->inlet_dirichlet = d->inlet_dirichlet != 0;
+    sm->corners = d->corners != 0;
     if (!isfinite(sm->range)) return SPH_ERR_ARG;
     sm->nwall = nwall;
     sm->w = (sph_mirror_wall *)calloc((size_t)nwall + 1, sizeof *sm->w);
@@ -682,9 +745,9 @@ static inline int sph_mirror_generate(sph_mirror *sm, int n_fluid, double (*x)[3
     }
     SPH_OMP(omp parallel for schedule(static))
     for (i = 0; i < n_fluid; i++) {
-        int wl[SPH_MIRROR_MAX_PER_PARTICLE];
+        int wl[SPH_MIRROR_MAX_PER_PARTICLE], w2[SPH_MIRROR_MAX_PER_PARTICLE][2];
         double dl[SPH_MIRROR_MAX_PER_PARTICLE];
-        sm->off[i] = sph__mirror_find(sm, x[i], wl, dl);
+        sm->off[i] = sph__mirror_find(sm, x[i], wl, dl, w2);
     }
     /* serial scan: the first bad particle, then counts -> offsets */
     for (i = 0; i < n_fluid; i++) {
@@ -711,23 +774,33 @@ static inline int sph_mirror_generate(sph_mirror *sm, int n_fluid, double (*x)[3
     if ((int)total > sm->cap_m) {
         size_t nn = (size_t)total + (size_t)total / 4 + 16; /* headroom */
         if (sph__mirror_grow((void **)&sm->src, nn, sizeof *sm->src) ||
-            sph__mirror_grow((void **)&sm->wall, nn, sizeof *sm->wall))
+            sph__mirror_grow((void **)&sm->wall, nn, sizeof *sm->wall) ||
+            sph__mirror_grow((void **)&sm->wall2, nn, sizeof *sm->wall2))
             return sph_error_set(err, SPH_ERR_NOMEM, -1, "mirror generate: out of memory");
         sm->cap_m = (int)(nn < INT_MAX ? nn : INT_MAX);
     }
     SPH_OMP(omp parallel for schedule(static))
     for (i = 0; i < n_fluid; i++) {
-        int wl[SPH_MIRROR_MAX_PER_PARTICLE], c, j, o = sm->off[i];
+        int wl[SPH_MIRROR_MAX_PER_PARTICLE], w2[SPH_MIRROR_MAX_PER_PARTICLE][2], c, j;
+        int o = sm->off[i];
         double dl[SPH_MIRROR_MAX_PER_PARTICLE];
         if (sm->off[i + 1] == o) continue;
-        c = sph__mirror_find(sm, x[i], wl, dl);
+        c = sph__mirror_find(sm, x[i], wl, dl, w2);
         for (j = 0; j < c; j++) {
             const double *nr = sm->w[wl[j]].n;
             double *y = x[n_fluid + o + j];
-            int a;
+            int a, b;
             for (a = 0; a < 3; a++) y[a] = x[i][a] - 2.0 * dl[j] * nr[a];
+            for (b = 0; b < 2; b++) /* a corner image: reflected in each wall */
+                if (w2[j][b] >= 0) {
+                    const double *n2 = sm->w[w2[j][b]].n;
+                    double d2 = sph__mirror_dot(n2, x[i]) + n2[3];
+                    for (a = 0; a < 3; a++) y[a] -= 2.0 * d2 * n2[a];
+                }
             sm->src[o + j] = i;
             sm->wall[o + j] = wl[j];
+            sm->wall2[o + j][0] = w2[j][0];
+            sm->wall2[o + j][1] = w2[j][1];
         }
     }
     sm->n = (int)total;
@@ -749,6 +822,15 @@ static inline void sph_mirror_fill_velocity(const sph_mirror *sm, int n_fluid,
         const double *us = u[sm->src[k]];
         double *um = u[n_fluid + k], un;
         int a;
+        if (sm->wall2[k][0] >= 0) { /* corner image (doc block) */
+            const int w3 = sm->wall2[k][1];
+            for (a = 0; a < 3; a++)
+                um[a] = w3 < 0 ? us[a]
+                               : 2.0 * (w->uw[a] + sm->w[sm->wall2[k][0]].uw[a] +
+                                        sm->w[w3].uw[a]) / 3.0 - us[a];
+            if (sm->dim == 2) um[2] = 0.0;
+            continue;
+        }
         switch (w->cond) {
         case SPH_MESH_ADHERENCE:
         case SPH_MESH_VELOCITY:
@@ -783,7 +865,11 @@ static inline void sph_mirror_fill_scalar(const sph_mirror *sm, int n_fluid,
     SPH_OMP(omp parallel for schedule(static))
     for (k = 0; k < sm->n; k++) {
         double cs = c[sm->src[k]];
-        int dir = dirichlet_region >= 0 && sm->w[sm->wall[k]].region == dirichlet_region;
+        int b, dir = dirichlet_region >= 0 && sm->w[sm->wall[k]].region == dirichlet_region;
+        for (b = 0; b < 2; b++) /* a corner image: odd count of Dirichlet walls */
+            if (sm->wall2[k][b] >= 0 && dirichlet_region >= 0 &&
+                sm->w[sm->wall2[k][b]].region == dirichlet_region)
+                dir = !dir;
         c[n_fluid + k] = dir ? 2.0 * cw - cs : cs;
     }
 }
