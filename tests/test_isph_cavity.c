@@ -4,7 +4,7 @@
  *   - the kernel sum kappa = sum_j V_j W_ij over fluid + mirrors at the
  *     particle in a box corner, against the same sum in the bulk: without
  *     corner images it is short by the part of the support behind both
- *     walls (2D, h = 1.3 dx: 10.6 %), with them it is the bulk's to
+ *     walls (2D, h = 1.3 dx: 4.6 %; 3D corner 11.4 %), with them the bulk's to
  *     rounding (the images continue the lattice across both walls), in 2D
  *     and at a 3D box's edge and corner;
  *   - the lid's no-slip rule: the mirrors' velocity interpolated at a lid
@@ -14,12 +14,17 @@
  *     y = L/2 against Ghia, Ghia & Shin (1982), J. Comput. Phys. 48:387,
  *     Table I (u) and Table II (v), Re 100 and Re 1000 columns, at their 17
  *     points (the end points are the walls' values and left out);
- *   - make validate (SPH_VALIDATE): 60 across, CFL 0.25, h = 1.3 dx, to
- *     steady state at Re 100, with and without corner images.
+ *   - the old treatment (the thesis's mirrors, PPE source div u* / dt
+ *     alone) fails where the new (corner images, the PPE volume term
+ *     alpha = 0.05 of sph_isph.h) holds: Re 1000, 60 across, CFL 0.25,
+ *     to 0.5 L/U (make test); Re 100, 60 across, to the steady state at
+ *     30 L/U (make validate, SPH_VALIDATE), also against Ghia there;
+ *   - the first step's dt from rest obeys CFL dx / |u_lid|.
+ * Figures and the cause: doc/driven_box.md.
  * Run with arguments "ny Re h_dx cfl T corners [alpha [csv]]" for one case
  * (printed, no checks; T in L/U; alpha: desc.ppe_density; csv: append the
- * centre-line profiles),
- * e.g. out/build/plain/test_isph_cavity 60 100 1.3 0.25 30 1.
+ * centre-line profiles), e.g.
+ * out/build/plain/test_isph_cavity 60 100 1.3 0.25 30 1 0.05 out/cav.csv
  */
 #include <time.h>
 #include "sph/sph_isph.h"
@@ -216,6 +221,42 @@ static void dt_bound(void)
     sph_mesh2d_free(&w);
 }
 
+/* The builders: the lid is its own region with the prescribed velocity,
+ * the rest fixed walls; the outline / surface closes the box. */
+static void builders(void)
+{
+    double lo[3] = {0, 0, 0}, hi[3] = {L, 2 * L, L}, ul[3] = {U, 0.5 * U, 0}, bad[3] = {U, 0, U};
+    int t, nlid = 0, nok = 0;
+    sph_mesh m;
+    sph_mesh2d w;
+    CHECK_EQ_INT(sph_mesh_build_lid_box(lo, hi, L / 8, ul, &m), SPH_OK);
+    for (t = 0; t < m.nt; t++) {
+        int lid = m.region[t] == SPH_MESH_REGION_LID;
+        nlid += lid;
+        nok += lid ? m.cond[t] == SPH_MESH_VELOCITY && m.val[t][0] == U &&
+                         m.val[t][1] == 0.5 * U && m.val[t][2] == 0 && m.plane[t][2] < -0.99
+                   : m.cond[t] == SPH_MESH_ADHERENCE && m.region[t] == SPH_MESH_REGION_WALL &&
+                         m.val[t][0] == 0 && m.val[t][1] == 0 && m.val[t][2] == 0;
+    }
+    CHECK_EQ_INT(nlid, 2 * 8 * 16);
+    CHECK_EQ_INT(nok, m.nt);
+    CHECK_NEAR(sph_mesh_volume(&m), 2 * L * L * L, 1e-12 * L * L * L);
+    sph_mesh_free(&m);
+    CHECK_EQ_INT(sph_mesh_build_lid_box(lo, hi, L / 8, bad, &m), SPH_ERR_ARG);
+    CHECK_EQ_INT(sph_mesh2d_build_lid_box(0, 0, L, 2 * L, L / 10, U, &w), SPH_OK);
+    for (nlid = nok = t = 0; t < w.ns; t++) {
+        int lid = w.region[t] == SPH_MESH_REGION_LID;
+        nlid += lid;
+        nok += lid ? w.cond[t] == SPH_MESH_VELOCITY && w.val[t][0] == U && w.line[t][1] < -0.99
+                   : w.cond[t] == SPH_MESH_ADHERENCE && w.val[t][0] == 0;
+    }
+    CHECK_EQ_INT(nlid, 10);
+    CHECK_EQ_INT(nok, w.ns);
+    CHECK_NEAR(sph_mesh2d_area(&w), 2 * L * L, 1e-12 * L * L);
+    sph_mesh2d_free(&w);
+    CHECK_EQ_INT(sph_mesh2d_build_lid_box(0, 0, L, L, L / 10, NAN, &w), SPH_ERR_ARG);
+}
+
 typedef struct cav_result {
     int st, n;
     long steps;
@@ -359,12 +400,13 @@ static cav_result run(int nx, double re, double h_dx, double cfl, double T, int 
         if (csv) {
             FILE *f = fopen(csv, "a");
             if (f) {
+                /* re,nx,h_dx,cfl,corners,alpha,profile,coord,sph,ghia */
                 for (k = 0; k < NG; k++)
-                    fprintf(f, "%g,%d,%g,%g,%d,u,%.4f,%.5f,%.5f\n", re, nx, h_dx, cfl, corners,
-                            ghia_y[k], pu[k], gu[k]);
+                    fprintf(f, "%g,%d,%g,%g,%d,%g,u,%.4f,%.5f,%.5f\n", re, nx, h_dx, cfl,
+                            corners, alpha, ghia_y[k], pu[k], gu[k]);
                 for (k = 0; k < NG; k++)
-                    fprintf(f, "%g,%d,%g,%g,%d,v,%.4f,%.5f,%.5f\n", re, nx, h_dx, cfl, corners,
-                            ghia_x[k], pv[k], gv[k]);
+                    fprintf(f, "%g,%d,%g,%g,%d,%g,v,%.4f,%.5f,%.5f\n", re, nx, h_dx, cfl,
+                            corners, alpha, ghia_x[k], pv[k], gv[k]);
                 fclose(f);
             }
         }
@@ -406,6 +448,7 @@ int main(int argc, char **argv)
                 CHECK_NEAR(k1, 1.0, 1e-9);
             }
     }
+    builders();
     lid_rule();
     dt_bound();
     { /* the old treatment (thesis mirrors, PPE source div u* / dt alone)
@@ -434,9 +477,25 @@ int main(int argc, char **argv)
         CHECK(q.evmax < 0.03);
         CHECK(q.void_min >= 30);
     }
-    if (getenv("SPH_VALIDATE")) { /* 60 across, CFL 0.25, to steady state */
+    if (getenv("SPH_VALIDATE")) { /* 60 across, CFL 0.25, h = 1.3 dx, Re 100, to 30 L/U */
+        cav_result o = run(60, 100, 1.3, 0.25, 30, 0, 0.0, NULL);
         cav_result q = run(60, 100, 1.3, 0.25, 30, 1, 0.05, NULL);
+        /* old: the lid's corners empty (6 of 36 left) and the CG breaks
+         * down at 6.3 L/U */
+        CHECK(o.st != SPH_OK);
+        CHECK(o.void_min < 20);
+        /* new: steady (the profiles move by 0.006 U over the last L/U,
+         * particle noise), corners at 32 of 36; against Ghia u(y) rms
+         * 0.0028, max 0.0078, v(x) rms 0.0028, max 0.0054 (of U); bounds
+         * at 2x those */
         CHECK_EQ_INT(q.st, SPH_OK);
+        CHECK_NEAR(q.t, 30, 1e-6);
+        CHECK(q.void_min >= 30);
+        CHECK(q.drift < 0.012);
+        CHECK(q.eu2 < 0.006);
+        CHECK(q.eumax < 0.016);
+        CHECK(q.ev2 < 0.006);
+        CHECK(q.evmax < 0.011);
     }
     return CHECK_DONE();
 }
