@@ -178,6 +178,25 @@ static void lid_rule(void)
     CHECK_NEAR(val[0] / U, 1.0, 1e-9);
     CHECK_NEAR(val[3] / U, 0.0, 1e-9);
     CHECK_NEAR(val[6] / U, 0.5, 1e-9);
+    { /* corner images: 3 x 3 particles within range of both walls at each
+       * corner; velocity u (a pair of no-slip walls), a scalar Dirichlet on
+       * the lid 2 c_w - c at the top corners, copied at the bottom ones */
+        int k, nc = 0, okv = 0, oks = 0;
+        double *c = (double *)calloc((size_t)cap, sizeof *c);
+        sph_mirror_fill_scalar(&sm, n, SPH_MESH_REGION_LID, 1.0, c);
+        for (k = 0; k < sm.n; k++) {
+            const double *us = u[sm.src[k]], *um = u[n + k];
+            int top = x[n + k][1] > L;
+            if (sm.wall2[k][0] < 0) continue;
+            nc++;
+            okv += sm.wall2[k][1] < 0 && um[0] == us[0] && um[1] == us[1];
+            oks += c[n + k] == (top ? 2.0 : 0.0);
+        }
+        CHECK_EQ_INT(nc, 4 * 9);
+        CHECK_EQ_INT(okv, nc);
+        CHECK_EQ_INT(oks, nc);
+        free(c);
+    }
     free(x); free(u); free(V);
     sph_mirror_free(&sm);
     sph_mesh2d_free(&w);
