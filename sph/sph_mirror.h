@@ -326,10 +326,7 @@ static inline int sph__mirror_cell(const sph_mirror *sm, const double *p)
     return c[0] + sm->nc[0] * (c[1] + sm->nc[1] * c[2]);
 }
 
-/* Walls that mirror p: fills wl[], dl[] (signed distances) in ascending
- * wall order and returns their number, or -1 (non-finite p), -2 (more than
- * SPH_MIRROR_MAX_PER_PARTICLE). The one function both passes of generate
- * call, so counting and filling cannot disagree. */
+/* Corner images are made between no-slip walls at right angles only. */
 static inline int sph__mirror_noslip(const sph_mirror_wall *w)
 {
     return w->cond == SPH_MESH_ADHERENCE || w->cond == SPH_MESH_VELOCITY;
@@ -368,6 +365,12 @@ static inline int sph__mirror_corner_images(const sph_mirror *sm, int cnt, int *
     return tot;
 }
 
+/* Walls that mirror p: fills wl[], dl[] (signed distances) in ascending
+ * wall order, then (sm.corners) the corner images with their other walls
+ * in w2[] (-1 for plain mirrors), and returns their number, or -1
+ * (non-finite p), -2 (more than SPH_MIRROR_MAX_PER_PARTICLE). The one
+ * function both passes of generate call, so counting and filling cannot
+ * disagree. */
 static inline int sph__mirror_find(const sph_mirror *sm, const double *p,
                                    int *wl, double *dl, int (*w2)[2])
 {
