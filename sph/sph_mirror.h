@@ -746,7 +746,7 @@ static inline int sph_mirror_generate(sph_mirror *sm, int n_fluid, double (*x)[3
             return sph_error_set(err, SPH_ERR_NOMEM, -1, "mirror generate: out of memory");
         sm->cap_n = n_fluid + 1;
     }
-    SPH_OMP(omp parallel for schedule(static))
+    SPH_OMP(omp parallel for schedule(static) if(n_fluid >= SPH_OMP_MIN))
     for (i = 0; i < n_fluid; i++) {
         int wl[SPH_MIRROR_MAX_PER_PARTICLE], w2[SPH_MIRROR_MAX_PER_PARTICLE][2];
         double dl[SPH_MIRROR_MAX_PER_PARTICLE];
@@ -782,7 +782,7 @@ static inline int sph_mirror_generate(sph_mirror *sm, int n_fluid, double (*x)[3
             return sph_error_set(err, SPH_ERR_NOMEM, -1, "mirror generate: out of memory");
         sm->cap_m = (int)(nn < INT_MAX ? nn : INT_MAX);
     }
-    SPH_OMP(omp parallel for schedule(static))
+    SPH_OMP(omp parallel for schedule(static) if(n_fluid >= SPH_OMP_MIN))
     for (i = 0; i < n_fluid; i++) {
         int wl[SPH_MIRROR_MAX_PER_PARTICLE], w2[SPH_MIRROR_MAX_PER_PARTICLE][2], c, j;
         int o = sm->off[i];
@@ -819,7 +819,7 @@ static inline void sph_mirror_fill_velocity(const sph_mirror *sm, int n_fluid,
                                             double (*u)[3])
 {
     int k;
-    SPH_OMP(omp parallel for schedule(static))
+    SPH_OMP(omp parallel for schedule(static) if(sm->n >= SPH_OMP_MIN))
     for (k = 0; k < sm->n; k++) {
         const sph_mirror_wall *w = &sm->w[sm->wall[k]];
         const double *us = u[sm->src[k]];
@@ -865,7 +865,7 @@ static inline void sph_mirror_fill_scalar(const sph_mirror *sm, int n_fluid,
                                           double *c)
 {
     int k;
-    SPH_OMP(omp parallel for schedule(static))
+    SPH_OMP(omp parallel for schedule(static) if(sm->n >= SPH_OMP_MIN))
     for (k = 0; k < sm->n; k++) {
         double cs = c[sm->src[k]];
         int b, dir = dirichlet_region >= 0 && sm->w[sm->wall[k]].region == dirichlet_region;
@@ -884,7 +884,7 @@ static inline void sph_mirror_copy(const sph_mirror *sm, int n_fluid, size_t ele
 {
     unsigned char *b = (unsigned char *)arr;
     int k;
-    SPH_OMP(omp parallel for schedule(static))
+    SPH_OMP(omp parallel for schedule(static) if(sm->n >= SPH_OMP_MIN))
     for (k = 0; k < sm->n; k++)
         memcpy(b + (size_t)(n_fluid + k) * elem, b + (size_t)sm->src[k] * elem, elem);
 }
@@ -898,7 +898,7 @@ static inline int sph_mirror_ppe_coef(const sph_mirror *sm, double rho0, double 
 {
     int k;
     if (!(rho0 > 0) || !isfinite(rho0)) return SPH_ERR_ARG;
-    SPH_OMP(omp parallel for schedule(static))
+    SPH_OMP(omp parallel for schedule(static) if(sm->n >= SPH_OMP_MIN))
     for (k = 0; k < sm->n; k++) {
         const sph_mirror_wall *w = &sm->w[sm->wall[k]];
         int dir = w->cond == SPH_MESH_PRESSURE;
@@ -1035,7 +1035,7 @@ static inline int sph__mirror_escaped(sph_mirror *sm, int n, const double (*x)[3
     if (!sm->cell_type || n < 0 || (n > 0 && !x))
         return sph_error_set(err, SPH_ERR_ARG, -1, "mirror escape check: no setup, n %d or no x", n);
     SPH_OMP(omp parallel for schedule(static) reduction(+:count) \
-            reduction(min:first, nanfirst))
+            reduction(min:first, nanfirst) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++) {
         int wl;
         double dd;
