@@ -38,7 +38,7 @@ int main(int argc, char **argv)
     sph_thrombus th;
     sph_species_params sp;
     sph_case cs;
-    sph_run r = {0};
+    sph_run r = {0};  /* r.th: its checkpoints hold the model */
     sph_mesh *m = &r.mesh; /* the walls */
     char pats[128];
     double dx, D, R, L, umax, dp, amp, (*x0)[3] = NULL;
@@ -56,6 +56,7 @@ int main(int argc, char **argv)
                       "activation distance to the patch, model=viscous|aggregation [m] (0: 2 dx)"),
         SPH_CASE_REAL("amp", &amp, 1e5, 1, 1e9, 0, "thrombin amplification Phi, model=thrombus|none [-]"),
         SPH_RUN_FRAMES(&r.frames, 8), SPH_RUN_MIRRORS(&r.mirrors, 3), SPH_RUN_MAX_N(&r.max_n, 5e6),
+        SPH_RUN_RESTART(&r),
     };
     if (sph_case_args(&cs, "injury_pipe", argc, argv, P, sizeof P / sizeof P[0])) return cs.status;
     if (sph_case_only(&cs, "E", model == SPH_THROMBUS_SPRINGS, "model=thrombus") ||
@@ -92,6 +93,7 @@ int main(int argc, char **argv)
     td.amp_dist = 2 * 1.41 * dx; /* 2h */
     td.species = model == SPH_THROMBUS_SPRINGS || model == SPH_THROMBUS_NONE ? 0 : -1; /* -1: off */
     if (sph_run_check(&r, sph_thrombus_init(&th, &td, &s), th.err.msg)) return sph_run_end(&r, "no run");
+    r.th = &th;
     sph_run_field(&r, sph_vtk_vector("velocity", s.u[0]));
     sph_run_field(&r, sph_vtk_scalar("psi", s.psi));
     sph_run_field(&r, sph_vtk_flags("solid", th.solid));

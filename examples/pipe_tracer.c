@@ -41,7 +41,7 @@ int main(int argc, char **argv)
     unsigned char *keep;
     sph_case_param P[] = {
         SPH_CASE_REAL("dx", &dx, 5e-4, 1e-4, 2e-3, 0, "particle spacing [m], <= d1 / 8 (thesis: 2.5e-4)"),
-        SPH_RUN_T_END(&r.t_end, 0.4, 100), SPH_RUN_MAX_N(&r.max_n, 5e6),
+        SPH_RUN_T_END(&r.t_end, 0.4, 100), SPH_RUN_MAX_N(&r.max_n, 5e6), SPH_RUN_RESTART(&r),
         SPH_CASE_REAL("u_mean", &u_mean, 0.16, 1e-6, 10, 0, "mean inflow speed [m/s]"),
         SPH_CASE_REAL("ramp", &ramp, 0.01, 0, 100, 0, "inflow ramp-up time [s] (0: impulsive start)"),
         SPH_RUN_NU(&d.nu, 3.3e-6), SPH_RUN_RHO(&d.rho, 1060), SPH_RUN_FRAMES(&r.frames, 8),
@@ -83,14 +83,14 @@ int main(int argc, char **argv)
     tr = sph_run_alloc(&r, (size_t)s.n_max, sizeof *tr);
     keep = sph_run_alloc(&r, (size_t)s.n_max, 1);
     /* they follow the particles; the inlet's new ones get fresh blood (sp.c_inflow) and tracer 1 */
-    if (sph_run_attach(&r, c, sizeof *c, sp.c_inflow) || sph_run_attach(&r, tr, sizeof *tr, &one))
+    if (sph_run_attach(&r, c, sizeof *c, sp.c_inflow) || sph_run_attach(&r, tr, sizeof *tr, &one) ||
+        sph_run_state(&r, "t_arr", &t_arr, sizeof t_arr)) /* the tracer's arrival: a restart keeps it */
         return sph_run_end(&r, "no run");
     for (i = 0; i < s.n_max; i++) vol[i] = dx * dx * dx;
     for (i = 0; i < n0 && fill; i++) sph_species_init(&sp, c[i]);
     for (k = 0; k < SPH_NSPECIES; k++) sph_run_field(&r, sph_vtk_column(SN[k], c[0] + k, SPH_NSPECIES, 1));
     sph_run_field(&r, sph_vtk_column("pressure", s.psi, 1, d.rho));
-    sph_run_field(&r, sph_vtk_scalar("tracer", tr));
-    sph_run_field(&r, sph_vtk_vector("velocity", s.u[0]));
+    sph_run_field(&r, sph_vtk_scalar("tracer", tr)), sph_run_field(&r, sph_vtk_vector("velocity", s.u[0]));
     ck = sph_run_csv(&r, "probe.csv", "t,pt,th,fg,fi,rp,ap,bp,tracer,ux,uy,uz,kernel_sum\n", probe_dt);
     do {
         if (sph_run_due(&r, ck)) { /* probe: species, tracer, u */

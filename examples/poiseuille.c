@@ -60,7 +60,7 @@ int main(int argc, char **argv)
         SPH_RUN_FRAMES(&r.frames, 10), SPH_RUN_ETA2(&d.eta2),
         SPH_CASE_FLAG("lap_raw", &d.lap_raw, 0, "1: Morris viscous term without its moment normalisation"),
         SPH_CASE_INT("dim", &f.dim, 2, 2, 3, "2: plane channel, 3: circular pipe"),
-        SPH_RUN_MIRRORS(&r.mirrors, 3),
+        SPH_RUN_MIRRORS(&r.mirrors, 3), SPH_RUN_RESTART(&r),
     };
     if (sph_case_args(&cs, "poiseuille", argc, argv, P, sizeof P / sizeof P[0])) return cs.status;
     if (sph_case_only(&cs, "mirrors", f.dim == 3, "dim=3")) return cs.status;

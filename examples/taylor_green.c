@@ -18,8 +18,8 @@ int main(int argc, char **argv)
     sph_case cs;
     sph_run r = {0};
     char rate[64] = "too few steps for a decay rate";
-    double re, nu, ke0 = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-    int i, j, nx, n, ns = 0, ck;
+    double re, nu, ke0 = 0, ls[5] = {0}; /* over t > 0: the count, sums of t, log(KE / KE0), t^2, t log() */
+    int i, j, nx, n, ck;
     sph_case_param P[] = {
         SPH_CASE_INT("nx", &nx, 50, 8, 4000, "particles across the box [-]"),
         SPH_CASE_REAL("re", &re, 100, 1e-3, 1e6, 0, "Reynolds number U L / nu [-]"),
@@ -27,7 +27,7 @@ int main(int argc, char **argv)
         SPH_CASE_REAL("shift_coef", &d.shift_coef, 0, 0, 10, SPH_CASE_AUTO | SPH_CASE_OPEN_LO,
                       "Xu C or Lind A (0: 0.04 or 2) [-]"),
         SPH_RUN_ETA2(&d.eta2), SPH_RUN_CFL(&d.cfl, 0.25), SPH_RUN_TOL(&d.ppe_tol, 1e-8),
-        SPH_RUN_FRAMES(&r.frames, 10),
+        SPH_RUN_FRAMES(&r.frames, 10), SPH_RUN_RESTART(&r),
     };
     if (sph_case_args(&cs, "taylor_green", argc, argv, P, sizeof P / sizeof P[0])) return cs.status;
     if (sph_case_only(&cs, "shift_coef", r.shift != 2, "shift=xu|lind")) return cs.status;
@@ -50,6 +50,7 @@ int main(int argc, char **argv)
         }
     sph_run_field(&r, sph_vtk_vector("velocity", s.u[0]));
     sph_run_field(&r, sph_vtk_scalar("pressure", s.psi)); /* rho = 1 kg/m^3: p = psi */
+    sph_run_state(&r, "fit", ls, sizeof ls); /* a restart continues the fit */
     ck = sph_run_csv(&r, "error.csv", "t,ke_ratio,ke_analytic,u_rms_error\n", 0); /* a row every step */
     do {
         double ke = 0, e2 = 0, f = exp(-2 * nu * k * k * s.t);
@@ -62,15 +63,15 @@ int main(int argc, char **argv)
         }
         sph_run_row(&r, ck, "%.9g,%.9g,%.9g,%.9g\n", s.t, ke / ke0, f * f, sqrt(e2 / n) / (U * f));
         if (s.t > 0) { /* least-squares slope of log(KE / KE0) over t */
-            sx += s.t;
-            sy += log(ke / ke0);
-            sxx += s.t * s.t;
-            sxy += s.t * log(ke / ke0);
-            ns++;
+            ls[0]++;
+            ls[1] += s.t;
+            ls[2] += log(ke / ke0);
+            ls[3] += s.t * s.t;
+            ls[4] += s.t * log(ke / ke0);
         }
     } while (sph_run_step(&r));
-    if (ns > 1)
+    if (ls[0] > 1)
         snprintf(rate, sizeof rate, "KE decay rate / analytic = %.4f",
-                 -(ns * sxy - sx * sy) / (ns * sxx - sx * sx) / (4 * nu * k * k));
+                 -(ls[0] * ls[4] - ls[1] * ls[2]) / (ls[0] * ls[3] - ls[1] * ls[1]) / (4 * nu * k * k));
     return sph_run_end(&r, "nx %d Re %g t %.3g s: %s (%ld steps)", nx, re, s.t, rate, s.step);
 }

@@ -52,7 +52,8 @@
  * and why (exit status 2): an unknown name, a value given twice, a value
  * that is not a finite number, a non-integer for SPH_CASE_INT ("8.9" is not
  * rounded), a value out of range, a name not among a choice's, a flag other
- * than 0 or 1. Ranges are closed [lo, hi] unless SPH_CASE_OPEN_LO makes the
+ * than 0 or 1, a text (SPH_CASE_TEXT: a file name) longer than its buffer.
+ * Ranges are closed [lo, hi] unless SPH_CASE_OPEN_LO makes the
  * low end open (lo, hi]; SPH_CASE_AUTO also admits 0, meaning "the case
  * picks" - the case then calls sph_case_resolved (or sph_case_auto) with
  * what it picked, and sph_case_start prints it. A case refuses a parameter that does not apply,
@@ -63,7 +64,10 @@
  * what an earlier run of this case left there - frame_NNNN.vtu, <case>.pvd,
  * any *.tmp (from a kill during a write) and the files matching the case's
  * own '|'-separated fnmatch patterns - so the folder holds this run only.
- * Nothing else in the folder is touched.
+ * Nothing else in the folder is touched. A continued run (a restart: c.resume
+ * set before sph_case_start) keeps frames 0 .. c.resume_frames - 1 and the
+ * case's own files (its caller lists the kept frames again, continues its
+ * CSVs) and removes only the later frames and *.tmp.
  *
  * Files: VTU frames and the .pvd go through sph_vtk.h (tmp + rename). A
  * stream CSV (sph_case_csv_open with atomic 0: time series, probes) writes
@@ -153,7 +157,7 @@
 #define SPH_CASE_MAX_CLOCKS 8
 #endif
 
-enum { SPH_CASE_KREAL = 1, SPH_CASE_KINT, SPH_CASE_KCHOICE, SPH_CASE_KFLAG };
+enum { SPH_CASE_KREAL = 1, SPH_CASE_KINT, SPH_CASE_KCHOICE, SPH_CASE_KFLAG, SPH_CASE_KTEXT };
 enum { SPH_CASE_OPEN_LO = 1, /* range (lo, hi] instead of [lo, hi] */
        SPH_CASE_AUTO = 2 };  /* 0 also accepted: the case resolves it */
 
@@ -170,16 +174,20 @@ typedef struct sph_case_param {
     int given;           /* out: 1 when set on the command line */
     double resolved;     /* out: what an automatic 0 became (sph_case_resolved) */
     int is_resolved;
+    char *text;          /* SPH_CASE_KTEXT: the case's buffer of text_cap bytes ("" by default) */
+    size_t text_cap;
 } sph_case_param;
 
 #define SPH_CASE_REAL(name, var, def, lo, hi, flags, help) \
-    {name, SPH_CASE_KREAL, var, NULL, def, lo, hi, flags, NULL, help, 0, 0, 0}
+    {name, SPH_CASE_KREAL, var, NULL, def, lo, hi, flags, NULL, help, 0, 0, 0, NULL, 0}
 #define SPH_CASE_INT(name, var, def, lo, hi, help) \
-    {name, SPH_CASE_KINT, NULL, var, def, lo, hi, 0, NULL, help, 0, 0, 0}
+    {name, SPH_CASE_KINT, NULL, var, def, lo, hi, 0, NULL, help, 0, 0, 0, NULL, 0}
 #define SPH_CASE_CHOICE(name, var, def, choices, help) \
-    {name, SPH_CASE_KCHOICE, NULL, var, def, 0, 0, 0, choices, help, 0, 0, 0}
+    {name, SPH_CASE_KCHOICE, NULL, var, def, 0, 0, 0, choices, help, 0, 0, 0, NULL, 0}
 #define SPH_CASE_FLAG(name, var, def, help) \
-    {name, SPH_CASE_KFLAG, NULL, var, def, 0, 1, 0, NULL, help, 0, 0, 0}
+    {name, SPH_CASE_KFLAG, NULL, var, def, 0, 1, 0, NULL, help, 0, 0, 0, NULL, 0}
+#define SPH_CASE_TEXT(name, buf, cap, help) \
+    {name, SPH_CASE_KTEXT, NULL, NULL, 0, 0, 0, 0, NULL, help, 0, 0, 0, buf, cap}
 
 typedef struct sph_case {
     const char *name;        /* case name: default folder out/<name> */
@@ -195,6 +203,8 @@ typedef struct sph_case {
     long next[SPH_CASE_MAX_CLOCKS];    /* index k of each clock's next time */
     int frame;               /* frames written (the next frame's number) */
     double frame_t;          /* [s] time of the last frame written */
+    int resume;              /* set before sph_case_start: a continued run (below) */
+    int resume_frames;       /* its frames kept, frame_0000 .. frame_<resume_frames - 1> */
     sph_vtk_series ser;
     sph_vtk_frame *frames;   /* [SPH_CASE_MAX_FRAMES], allocated by start */
     double t_start, t_last;  /* wall clock [s] */
@@ -264,6 +274,8 @@ static inline void sph__case_range(const sph_case_param *q, char *buf, size_t le
 {
     if (q->kind == SPH_CASE_KCHOICE) snprintf(buf, len, "%s", q->choices);
     else if (q->kind == SPH_CASE_KFLAG) snprintf(buf, len, "0 or 1");
+    else if (q->kind == SPH_CASE_KTEXT)
+        snprintf(buf, len, "text below %lu bytes", (unsigned long)q->text_cap);
     else
         snprintf(buf, len, "%s%c%g, %g]", q->flags & SPH_CASE_AUTO ? "0 (automatic) or " : "",
                  q->flags & SPH_CASE_OPEN_LO ? '(' : '[', q->lo, q->hi);
@@ -350,7 +362,8 @@ static inline void sph__case_help(const sph_case *c)
             int i;
             for (i = 0; i < (int)q->def && strchr(s, '|'); i++) s = strchr(s, '|') + 1;
             snprintf(d, sizeof d, "%.*s", (int)strcspn(s, "|"), s);
-        } else snprintf(d, sizeof d, "%g", q->def);
+        } else if (q->kind == SPH_CASE_KTEXT) snprintf(d, sizeof d, "none");
+        else snprintf(d, sizeof d, "%g", q->def);
         printf("  %-11s %s\n  %-11s default %s, range %s\n", q->name, q->help, "", d, r);
     }
     printf("  %-11s output folder (default out/%s; this case's earlier output there is removed)\n",
@@ -373,6 +386,11 @@ static inline int sph__case_set(sph_case *c, sph_case_param *q, const char *v)
             s += m + (s[m] == '|');
         }
         return sph_case_refuse(c, q->name, "'%s' is not one of %s", v, r);
+    }
+    if (q->kind == SPH_CASE_KTEXT) {
+        if (!q->text || strlen(v) >= q->text_cap) return sph_case_refuse(c, q->name, "longer than %s", r);
+        memcpy(q->text, v, strlen(v) + 1);
+        return 0;
     }
     errno = 0;
     x = strtod(v, &end);
@@ -409,6 +427,7 @@ static inline int sph_case_args(sph_case *c, const char *name, int argc, char **
         p[k].given = p[k].is_resolved = 0;
         if (p[k].real) *p[k].real = p[k].def;
         else if (p[k].integer) *p[k].integer = (int)p[k].def;
+        else if (p[k].text && p[k].text_cap) p[k].text[0] = 0;
     }
     for (i = 1; i < argc; i++)
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
@@ -489,10 +508,13 @@ static inline int sph_case_start(sph_case *c, double t_end, const char *outputs)
     if ((e = sph__case_mkdirs(c->dir)) != 0)
         return sph_case_fail(c, SPH_ERR_IO, "cannot create the output folder %s: %s", c->dir, strerror(e)), 1;
     snprintf(own, sizeof own, "frame_[0-9][0-9][0-9][0-9]*.vtu|%s.pvd|*.tmp|%s", c->name, outputs ? outputs : "");
+    if (c->resume) snprintf(own, sizeof own, "frame_[0-9][0-9][0-9][0-9]*.vtu|*.tmp");
     if (!(dp = opendir(c->dir)))
         return sph_case_fail(c, SPH_ERR_IO, "cannot read the output folder %s: %s", c->dir, strerror(errno)), 1;
     while ((de = readdir(dp)) != NULL)
         if (sph__case_match(own, de->d_name) &&
+            !(c->resume && fnmatch("frame_[0-9][0-9][0-9][0-9]*.vtu", de->d_name, 0) == 0 &&
+              atoi(de->d_name + 6) < c->resume_frames) &&
             unlink(sph_case_path(c, de->d_name, path, sizeof path)) != 0 && errno != ENOENT) {
             closedir(dp);
             return sph_case_fail(c, SPH_ERR_IO, "cannot remove the earlier %s: %s", path, strerror(errno)), 1;
@@ -507,6 +529,9 @@ static inline int sph_case_start(sph_case *c, double t_end, const char *outputs)
         const char *s = q->choices;
         int i;
         if (q->is_resolved) fprintf(stderr, " %s=%g (auto)", q->name, q->resolved);
+        else if (q->kind == SPH_CASE_KTEXT) {
+            if (q->text && q->text[0]) fprintf(stderr, " %s=%s", q->name, q->text);
+        }
         else if (q->kind == SPH_CASE_KCHOICE) {
             for (i = 0; i < *q->integer && strchr(s, '|'); i++) s = strchr(s, '|') + 1;
             fprintf(stderr, " %s=%.*s", q->name, (int)strcspn(s, "|"), s);

@@ -35,6 +35,9 @@
  * initialised and attached as for a fresh run) keep the solver, the
  * species, the solid flags and the spring network in one file;
  * sph_restart_snapshot_thrombus(&last, &th) is the last good state of both.
+ * A driver with records of its own (sph_run.h: its clocks, the case's
+ * variables) writes them beside sph_restart_put(w, s, th) in one file and
+ * reads them beside sph_restart_get(r, s, th).
  *
  * What is saved (what the next step reads; sph_isph.h's begin / finish):
  *   solver: t, dt, dt_reason, step, next_id, the fluid rows 0..n-1 of x,
@@ -1179,6 +1182,37 @@ static inline int sph__restart_put_all(sph_ckpt_writer *w, const sph_isph *s,
     st = sph_restart_put_isph(w, s);
     if (st == SPH_OK && th) st = sph_restart_put_thrombus(w, th);
     if (st != SPH_OK) w->failed = 1;
+    return st;
+}
+
+/* The records of the solver s and, with th (th.s = s; NULL: none), of the
+ * thrombus model into an open writer (a file or memory), for a driver that
+ * adds records of its own (names outside "kind", "isph.", "open.",
+ * "th.", "springs."). */
+static inline int sph_restart_put(sph_ckpt_writer *w, const sph_isph *s, const sph_thrombus *th)
+{
+    return sph__restart_put_all(w, s, th);
+}
+
+/* Loads them from an open reader (sph_ckpt_open_read) into s and th (NULL:
+ * a checkpoint of the solver alone), initialised and attached as for a
+ * fresh run: every check of both parts before any change. r.err says why
+ * not; the reader stays open. */
+static inline int sph_restart_get(sph_ckpt_reader *r, sph_isph *s, sph_thrombus *th)
+{
+    sph__restart_isph q;
+    int st = sph__restart_kind(r, th ? "isph+thrombus" : "isph");
+    if (st == SPH_OK) st = sph__restart_check_isph(r, s, &q);
+    if (st == SPH_OK && th) st = sph__restart_thrombus(r, th, (long)q.n, 0);
+    if (st == SPH_OK) {
+        st = sph__restart_apply_isph(r, s, &q);
+        if (st == SPH_OK && th) st = sph__restart_thrombus(r, th, (long)q.n, 1);
+        if (st != SPH_OK) {
+            char m[sizeof r->err.msg];
+            memcpy(m, r->err.msg, sizeof m);
+            sph_error_set(&r->err, st, r->err.index, "%.200s (the state is partly loaded: free it)", m);
+        }
+    }
     return st;
 }
 

@@ -7,9 +7,9 @@
  * end. What is left to a case is its geometry, its physics and its own
  * outputs.
  *
- * Needs sph_case.h and sph_isph.h (and what they need) beside it: the case
- * layer (5), on top of sph_case.h, which stays solver-free (a case on
- * another solver uses it alone). Like sph_case.h it prints (through it)
+ * Needs sph_case.h, sph_isph.h and sph_restart.h (and what they need) beside
+ * it: the case layer (5), on top of sph_case.h, which stays solver-free (a
+ * case on another solver uses it alone). Like sph_case.h it prints (through it)
  * and never exits; it keeps no globals and allocates only what it says.
  *
  * Use: a complete program (a decaying Taylor-Green box)
@@ -68,12 +68,49 @@
  *   shift    the choice xu|lind|none into desc.shift (xu leaves it);
  *   max_n    [-] for the case's sph_case_check_size.
  *
+ * Checkpoints (SPH_RUN_RESTART(&r): the rows restart=, checkpoint=,
+ * t_stop=; r.th: the case's thrombus model, saved and loaded with the
+ * solver): one file holds the solver's state (sph_restart.h) and the run's:
+ * the case's name and parameters, the frames written and their times, each
+ * output clock's next time, each stream CSV's length, the CG figures and
+ * the case's variables of sph_run_state.
+ *   checkpoint=DT writes <out>/checkpoint.bin (sph_ckpt_save_mem: .tmp and
+ *     rename, only the latest kept) at the first step end at or past each
+ *     k DT, and at the end; it lands on no time of its own (no dt cap), so
+ *     it leaves the run as it is.
+ *   t_stop=T stops at the first step end at or past T with a checkpoint,
+ *     the clocks staying t_end's: the run in parts is the run in one.
+ *   restart=FILE is read whole at sph_run_start and refused (exit status
+ *     2, before anything is written) when the file is not a checkpoint, is
+ *     cut, corrupt or of another version (sph_restart.h's reason), is of
+ *     another case or of other parameters (named); mirrors, max_n, tol and
+ *     cfl may differ (a failed step asks for that: noted). The case then
+ *     builds and attaches as for a fresh run; the first sph_run_go loads
+ *     the state (a misfit there, e.g. other attached arrays: exit status
+ *     1). The folder keeps the earlier frames (listed again in the .pvd at
+ *     their times; later ones removed), numbering and clocks go on. A
+ *     stream CSV is cut back to its length at the checkpoint and continued
+ *     (rows a lost part of the run wrote after it go; no header again; a
+ *     missing file starts anew with its header), so that it is the
+ *     uninterrupted run's; tables
+ *     are written at the end as ever. The loop body's first pass, before
+ *     the load, writes nothing (sph_run_due, sph_run_frame_due 0,
+ *     sph_run_row a no-op): the checkpointed run wrote the rows at its time.
+ *   Last good state: before each step sph_run_go copies the state to
+ *     memory (sph_restart_snapshot_*: always on; injury_pipe dx=2.5e-3,
+ *     t_end=0.004 took 8.4 s with it and without, medians of 5; its cost is
+ *     the memory of one more copy of the saved arrays); a failed step
+ *     writes it to checkpoint_failed.bin, loads it back and writes
+ *     last_good.vtu (the frame's fields), names the step and both files,
+ *     exit status 1 ("last good frame kept" names the last regular frame).
+ *
  * Walls: the case builds them into r.mesh (3D triangles) or r.mesh2d (2D
  * segments) after sph_run_start; sph_run_init hands them to the solver
  * (unless the desc already has walls) and writes walls.vtu for 3D walls;
  * sph_run_end frees them.
  *
- * Files: sph_run_start adds walls.vtu to the case's outputs (the files its
+ * Files: sph_run_start adds walls.vtu, checkpoint.bin, checkpoint_failed.bin
+ * and last_good.vtu to the case's outputs (the files its
  * start removes from an earlier run). Frames hold s.n points at s.x with
  * the fields of sph_run_field / _fields (pointers into arrays that stay
  * put: the solver's, and the case's attached ones; a column of a table or
@@ -107,7 +144,7 @@
  * The calls, in order: sph_case_args (the case's table with these rows),
  *   sph_run_start, the walls into r.mesh / r.mesh2d, sph_run_init,
  *   sph_run_alloc / _keep / _attach, sph_run_field(s), sph_run_csv, then
- *   the loop (sph_run_step, or sph_run_go and sph_run_stepped;
+ *   sph_run_state, the loop (sph_run_step, or sph_run_go and sph_run_stepped;
  *   sph_run_due, sph_run_row, sph_run_frame_due), sph_run_table,
  *   sph_run_wall, sph_run_end.
  *
@@ -115,10 +152,12 @@
  *   SPH_RUN_MAX_FIELDS  fields a frame can hold (default 16)
  *   SPH_RUN_MAX_ARRAYS  arrays the run frees at the end (default 16)
  *   SPH_RUN_MAX_CSV     CSVs and tables of a run (default 4)
+ *   SPH_RUN_MAX_STATE   case variables in a checkpoint (default 8)
  *
  * History: 2026-12 first version (what the examples repeated: the loop's
  * tail, the solver's init and its messages, the shared parameters, walls,
- * CSVs on clocks, the wall clock, the arrays freed at the end).
+ * CSVs on clocks, the wall clock, the arrays freed at the end);
+ * 2026-12 checkpoints, restart=, t_stop=, the last good state on failure.
  */
 #ifndef SPH_RUN_H
 #define SPH_RUN_H
@@ -129,8 +168,11 @@
 #ifndef SPH_ISPH_H
 #include "sph_isph.h"
 #endif
-#if !defined(SPH_CASE_H) || !defined(SPH_ISPH_H)
-#error "sph_run.h needs sph_case.h and sph_isph.h (and what they need)"
+#ifndef SPH_RESTART_H
+#include "sph_restart.h"
+#endif
+#if !defined(SPH_CASE_H) || !defined(SPH_ISPH_H) || !defined(SPH_RESTART_H)
+#error "sph_run.h needs sph_case.h, sph_isph.h and sph_restart.h (and what they need)"
 #endif
 
 #include <math.h>
@@ -148,6 +190,9 @@
 #ifndef SPH_RUN_MAX_CSV
 #define SPH_RUN_MAX_CSV 4
 #endif
+#ifndef SPH_RUN_MAX_STATE
+#define SPH_RUN_MAX_STATE 8
+#endif
 
 /* The shared rows: name, range and help here, variable and default the case's. */
 #define SPH_RUN_T_END(var, def, hi) SPH_CASE_REAL("t_end", var, def, 0, hi, SPH_CASE_OPEN_LO, "simulated time [s]")
@@ -164,6 +209,14 @@
     SPH_CASE_REAL("eta2", var, 0.01, 0, 1, SPH_CASE_OPEN_LO, "eta^2 / h^2 of the Laplacian [-]")
 #define SPH_RUN_SHIFT(var) \
     SPH_CASE_CHOICE("shift", var, 0, "xu|lind|none", "particle shifting: Xu, Lind (Fickian), none")
+/* Three rows: restart=, checkpoint=, t_stop= (r: the sph_run). */
+#define SPH_RUN_RESTART(r) \
+    SPH_CASE_TEXT("restart", (r)->restart, sizeof (r)->restart, \
+                  "continue from this checkpoint (of a run with the same parameters) [file]"), \
+    SPH_CASE_REAL("checkpoint", &(r)->checkpoint, 0, 0, 1e9, 0, \
+                  "checkpoint interval, out/<case>/checkpoint.bin [s] (0: none)"), \
+    SPH_CASE_REAL("t_stop", &(r)->t_stop, 0, 0, 1e9, 0, \
+                  "stop here with a checkpoint, t_end's clocks kept (a run in parts) [s] (0: t_end)")
 
 typedef struct sph_run {
     /* the shared parameters the case binds (0: not a parameter of the case) */
@@ -172,6 +225,10 @@ typedef struct sph_run {
     double mirrors;   /* [-] mirror capacity per fluid particle */
     double max_n;     /* [-] largest particle count to run */
     int shift;        /* 0 xu, 1 lind, 2 none */
+    char restart[1024]; /* a checkpoint to continue from ("": none) */
+    double checkpoint;  /* [s] checkpoint interval (0: none) */
+    double t_stop;      /* [s] stop there (0: at t_end) */
+    sph_thrombus *th;   /* the case's thrombus model (NULL: none), saved and loaded with the solver */
     /* the case's walls, built into one of them after sph_run_start */
     sph_mesh mesh;     /* 3D triangles */
     sph_mesh2d mesh2d; /* 2D segments */
@@ -190,7 +247,125 @@ typedef struct sph_run {
     double t0, wall;  /* [s] clock at the loop's start, its length once stopped */
     long cg_sum;      /* CG iterations over the steps taken */
     int cg_max;       /* the most of one step */
+    /* checkpoints */
+    int pending;      /* restart: rd holds the checked file, loaded by the first sph_run_go */
+    sph_ckpt_reader rd;
+    sph_ckpt_writer last;       /* the state before the coming step (in memory) */
+    long last_step;             /* its step */
+    double last_t;              /* [s] its time */
+    long ck_next;               /* the next checkpoint is due at ck_next * checkpoint */
+    long csv_len0[SPH_RUN_MAX_CSV]; /* restart: each stream CSV's bytes at the checkpoint */
+    int ncsv0;
+    int nstate;
+    const char *state_name[SPH_RUN_MAX_STATE];
+    void *state[SPH_RUN_MAX_STATE];
+    size_t state_size[SPH_RUN_MAX_STATE];
+    char params[4096];          /* the run's parameters as text: those a restart must repeat */
+    char params_free[512];      /* those it may change (sph__run_free) */
+    double frame_t[SPH_CASE_MAX_FRAMES];
 } sph_run;
+
+/* Rows a restart may change: the run's control, and the capacities and
+ * tolerances a failed step asks to change ("raise mirrors="). */
+static inline int sph__run_free(const char *name)
+{
+    static const char *const f[] = {"restart", "checkpoint", "t_stop", "mirrors", "max_n", "tol", "cfl"};
+    int k;
+    for (k = 0; k < 7; k++)
+        if (!strcmp(name, f[k])) return k < 3 ? 2 : 1;
+    return 0;
+}
+
+/* The parameters as "name=value " each: those that must match for a
+ * restart (free 0) or those it may change (free 1). */
+static inline void sph__run_params(const sph_case *c, char *buf, size_t len, int free)
+{
+    size_t m = 0;
+    int k;
+    buf[0] = 0;
+    for (k = 0; k < c->np && m + 1 < len; k++) {
+        const sph_case_param *q = &c->p[k];
+        int w;
+        if (sph__run_free(q->name) != free) continue;
+        if (q->kind == SPH_CASE_KTEXT)
+            w = snprintf(buf + m, len - m, "%s=%s ", q->name, q->text ? q->text : "");
+        else w = snprintf(buf + m, len - m, "%s=%.17g ", q->name, q->real ? *q->real : (double)*q->integer);
+        if (w < 0) break;
+        m += (size_t)w;
+    }
+}
+
+/* Reads restart= at sph_run_start: the whole file checked (sph_ckpt_open_read),
+ * then the case's name, its parameters and the run's records; refused (exit
+ * status 2) with the reason, before anything is written. */
+static inline int sph__run_read_restart(sph_run *r, sph_case *c)
+{
+    char name[64], *mine = r->params, theirs[sizeof r->params];
+    const sph_ckpt_rec *rc;
+    const char *why = NULL;
+    int64_t len[SPH_RUN_MAX_CSV];
+    int k;
+    if (sph_ckpt_open_read(&r->rd, r->restart) != SPH_OK)
+        return sph_case_refuse(c, "restart", "%s", r->rd.err.msg);
+    memset(name, 0, sizeof name);
+    memset(theirs, 0, sizeof theirs);
+    rc = sph_ckpt_find(&r->rd, "run.case");
+    if (!rc || rc->type != SPH_CKPT_CHAR || rc->count == 0 || rc->count >= sizeof name ||
+        sph_ckpt_read(&r->rd, rc, name) != SPH_OK)
+        why = "not a checkpoint of a case's run (no record 'run.case')";
+    else if (strcmp(name, c->name)) {
+        sph_ckpt_close_read(&r->rd);
+        return sph_case_refuse(c, "restart", "%s is a checkpoint of the case %s, not of %s", r->restart, name,
+                               c->name);
+    } else if (!(rc = sph_ckpt_find(&r->rd, "run.params")) || rc->type != SPH_CKPT_CHAR ||
+               rc->count >= sizeof theirs || sph_ckpt_read(&r->rd, rc, theirs) != SPH_OK)
+        why = "no record 'run.params'";
+    else if (!sph_ckpt_expect(&r->rd, "run.frame_t", SPH_CKPT_F64, 8, -1) ||
+             !sph_ckpt_expect(&r->rd, "run.clock_next", SPH_CKPT_I64, 8, -1) ||
+             !sph_ckpt_expect(&r->rd, "run.cg", SPH_CKPT_I64, 8, 2) ||
+             !(rc = sph_ckpt_expect(&r->rd, "run.csv_len", SPH_CKPT_I64, 8, -1)))
+        why = r->rd.err.msg;
+    else if (rc->count > SPH_RUN_MAX_CSV || sph_ckpt_find(&r->rd, "run.frame_t")->count > SPH_CASE_MAX_FRAMES)
+        why = "more CSVs or frames than this build holds";
+    if (why) {
+        sph_case_refuse(c, "restart", "%.300s: %.300s", r->restart, why);
+        sph_ckpt_close_read(&r->rd);
+        return 2;
+    }
+    if (strcmp(mine, theirs)) { /* the first parameter that differs */
+        size_t a = 0, b;
+        while (mine[a] && mine[a] == theirs[a]) a++;
+        while (a > 0 && mine[a - 1] != ' ') a--;
+        b = strcspn(mine + a, " ");
+        k = (int)strcspn(theirs + a, " ");
+        sph_case_refuse(c, "restart", "%s was written by a run with %.*s, this one has %.*s (a restart "
+                        "continues the same run: give the same parameters)", r->restart, k, theirs + a,
+                        (int)b, mine + a);
+        sph_ckpt_close_read(&r->rd);
+        return 2;
+    }
+    memset(theirs, 0, sizeof theirs);
+    if ((rc = sph_ckpt_find(&r->rd, "run.params_free")) && rc->type == SPH_CKPT_CHAR &&
+        rc->count < sizeof theirs && sph_ckpt_read(&r->rd, rc, theirs) == SPH_OK &&
+        strcmp(theirs, r->params_free)) { /* the rows that differ, each named */
+        const char *x = theirs, *y = r->params_free;
+        while (*x && *y) {
+            int a = (int)strcspn(x, " "), b = (int)strcspn(y, " ");
+            if (a != b || strncmp(x, y, (size_t)a))
+                fprintf(stderr, "%s: restart: the checkpoint's run had %.*s, this one has %.*s: it goes on "
+                        "differently from the checkpoint's\n", c->name, a, x, b, y);
+            x += a + (x[a] == ' ');
+            y += b + (y[b] == ' ');
+        }
+    }
+    rc = sph_ckpt_find(&r->rd, "run.csv_len");
+    r->ncsv0 = (int)rc->count;
+    sph_ckpt_read(&r->rd, rc, len);
+    for (k = 0; k < r->ncsv0; k++) r->csv_len0[k] = (long)len[k];
+    r->pending = 1;
+    return 0;
+}
+
 
 /* Binds the run to the case after sph_case_args and starts it: the output
  * folder (sph_case_start with t_end, outputs and walls.vtu), the frame
@@ -206,10 +381,122 @@ static inline int sph_run_start(sph_run *r, sph_case *c, const char *outputs)
     r->t0 = r->wall = 0;
     r->cg_sum = 0;
     r->cg_max = 0;
-    snprintf(pats, sizeof pats, "%s%swalls.vtu", outputs ? outputs : "", outputs ? "|" : "");
-    if (sph_case_start(c, r->t_end, pats)) return 1;
+    r->pending = r->nstate = r->ncsv0 = 0;
+    r->ck_next = 1;
+    memset(&r->rd, 0, sizeof r->rd);
+    memset(&r->last, 0, sizeof r->last);
+    sph__run_params(c, r->params, sizeof r->params, 0);
+    sph__run_params(c, r->params_free, sizeof r->params_free, 1);
+    if (r->restart[0] && sph__run_read_restart(r, c)) return c->status;
+    snprintf(pats, sizeof pats, "%s%swalls.vtu|checkpoint.bin|checkpoint_failed.bin|last_good.vtu",
+             outputs ? outputs : "", outputs ? "|" : "");
+    if (r->pending) { /* frames 0 .. nf-1 kept and listed again at their times */
+        const sph_ckpt_rec *rc = sph_ckpt_find(&r->rd, "run.frame_t");
+        int k, nf = (int)rc->count;
+        char pvd[1400];
+        c->resume = 1;
+        c->resume_frames = nf;
+        if (sph_case_start(c, r->t_end, pats)) return 1;
+        if (sph_ckpt_read(&r->rd, rc, r->frame_t) != SPH_OK)
+            return sph_case_fail(c, SPH_ERR_IO, "restart: %s", r->rd.err.msg), 1;
+        for (k = 0; k < nf; k++) {
+            snprintf(c->frames[k].file, sizeof c->frames[k].file, "frame_%04d.vtu", k);
+            c->frames[k].time = r->frame_t[k];
+        }
+        c->ser.n = c->frame = nf;
+        c->frame_t = nf ? r->frame_t[nf - 1] : 0;
+        snprintf(pvd, sizeof pvd, "%s/%s.pvd", c->dir, c->name);
+        if (nf && sph_vtk_series_write(&c->ser, pvd) != SPH_OK)
+            return sph_case_fail(c, SPH_ERR_IO, "cannot write %s", pvd), 1;
+    } else if (sph_case_start(c, r->t_end, pats))
+        return 1;
     r->clock = r->frames > 0 ? sph_case_every(c, r->t_end / r->frames) : -1;
     return 0;
+}
+
+/* A case's own variable of size bytes at p (a sum over the steps, a time
+ * recorded once) saved in every checkpoint under name and given back by a
+ * restart (its value from before the loop is replaced). At most
+ * SPH_RUN_MAX_STATE; SPH_ERR_CAPACITY with c.status = 1. */
+static inline int sph_run_state(sph_run *r, const char *name, void *p, size_t size)
+{
+    if (r->nstate >= SPH_RUN_MAX_STATE || strlen(name) > 30)
+        return sph_case_fail(r->c, SPH_ERR_CAPACITY, "%s: more than SPH_RUN_MAX_STATE variables or "
+                             "too long a name", name);
+    r->state_name[r->nstate] = name;
+    r->state[r->nstate] = p;
+    r->state_size[r->nstate++] = size;
+    return SPH_OK;
+}
+
+/* The run's records ("run.*", "case.*") and the solver's (and the
+ * thrombus model's) into w, opened in memory. */
+static inline int sph__run_snapshot(sph_run *r)
+{
+    sph_case *c = r->c;
+    sph_ckpt_writer *w = &r->last;
+    int64_t v[SPH_CASE_MAX_CLOCKS > SPH_RUN_MAX_CSV ? SPH_CASE_MAX_CLOCKS : SPH_RUN_MAX_CSV];
+    char name[SPH_CKPT_NAME];
+    int k, st = sph_ckpt_open_mem(w);
+    sph_ckpt_put_str(w, "run.case", c->name);
+    sph_ckpt_put_str(w, "run.params", r->params);
+    sph_ckpt_put_str(w, "run.params_free", r->params_free);
+    for (k = 0; k < c->frame && k < SPH_CASE_MAX_FRAMES; k++) r->frame_t[k] = c->frames[k].time;
+    sph_ckpt_put(w, "run.frame_t", SPH_CKPT_F64, 8, (size_t)k, r->frame_t);
+    for (k = 0; k < c->nclock; k++) v[k] = c->next[k];
+    sph_ckpt_put(w, "run.clock_next", SPH_CKPT_I64, 8, (size_t)c->nclock, v);
+    for (k = 0; k < r->ncsv; k++) v[k] = r->csv[k].fd >= 0 ? (int64_t)lseek(r->csv[k].fd, 0, SEEK_END) : -1;
+    sph_ckpt_put(w, "run.csv_len", SPH_CKPT_I64, 8, (size_t)r->ncsv, v);
+    v[0] = r->cg_sum;
+    v[1] = r->cg_max;
+    sph_ckpt_put(w, "run.cg", SPH_CKPT_I64, 8, 2, v);
+    for (k = 0; k < r->nstate; k++) {
+        snprintf(name, sizeof name, "case.%s", r->state_name[k]);
+        sph_ckpt_put(w, name, SPH_CKPT_BYTES, r->state_size[k], 1, r->state[k]);
+    }
+    if (st == SPH_OK) st = w->failed ? w->err.status : sph_restart_put(w, r->s, r->th);
+    st = sph_ckpt_close_mem(w, st == SPH_OK);
+    r->last_step = r->s->step;
+    r->last_t = r->s->t;
+    if (st != SPH_OK) sph_case_fail(c, st, "the state before step %ld: %s", r->s->step, w->err.msg);
+    return st;
+}
+
+/* The restart's load (the first sph_run_go): the solver's state (and the
+ * model's), the output clocks, the CG figures, the case's variables. */
+static inline int sph__run_load(sph_run *r)
+{
+    sph_case *c = r->c;
+    sph_ckpt_reader *rd = &r->rd;
+    const sph_ckpt_rec *rc;
+    int64_t v[SPH_CASE_MAX_CLOCKS];
+    char name[SPH_CKPT_NAME];
+    int k, st = sph_restart_get(rd, r->s, r->th);
+    r->pending = 0;
+    if (st == SPH_OK) {
+        rc = sph_ckpt_find(rd, "run.clock_next");
+        if (rc->count != (uint64_t)c->nclock)
+            st = sph_error_set(&rd->err, SPH_ERR_ARG, -1, "the checkpoint's run had %ld output clocks, "
+                               "this one %d", (long)rc->count, c->nclock);
+        else if ((st = sph_ckpt_read(rd, rc, v)) == SPH_OK)
+            for (k = 0; k < c->nclock; k++) c->next[k] = (long)v[k];
+    }
+    if (st == SPH_OK && (st = sph_ckpt_read(rd, sph_ckpt_find(rd, "run.cg"), v)) == SPH_OK) {
+        r->cg_sum = (long)v[0];
+        r->cg_max = (int)v[1];
+    }
+    for (k = 0; st == SPH_OK && k < r->nstate; k++) {
+        snprintf(name, sizeof name, "case.%s", r->state_name[k]);
+        rc = sph_ckpt_expect(rd, name, SPH_CKPT_BYTES, r->state_size[k], 1);
+        st = rc ? sph_ckpt_read(rd, rc, r->state[k]) : rd->err.status;
+    }
+    if (st != SPH_OK) sph_case_fail(c, st, "restart: %s: %s", r->restart, rd->err.msg);
+    else
+        fprintf(stderr, "%s: continued from %s at step %ld, t = %.9g s\n", c->name, r->restart, r->s->step,
+                r->s->t);
+    sph_ckpt_close_read(rd);
+    while (r->checkpoint > 0 && r->s->t >= r->ck_next * r->checkpoint - 1e-9 * c->t_end) r->ck_next++;
+    return st;
 }
 
 /* 0 when st is SPH_OK; else the failure of a solver call (or a model's:
@@ -321,7 +608,27 @@ static inline int sph__run_open(sph_run *r, const char *file, const char *header
     sph_case_csv w; /* opened here, then copied: the struct holds a descriptor or a FILE * and names */
     if (k >= SPH_RUN_MAX_CSV)
         return sph_case_fail(r->c, SPH_ERR_CAPACITY, "%s: more than SPH_RUN_MAX_CSV files", file), -1;
-    if (sph_case_csv_open(r->c, &w, file, header, atomic)) {
+    if (r->pending && !atomic) { /* a restart: the file continues from the checkpoint's length */
+        struct stat sb;
+        long len = k < r->ncsv0 ? r->csv_len0[k] : -1;
+        w.f = NULL;
+        sph_case_path(r->c, file, w.path, sizeof w.path);
+        snprintf(w.tmp, sizeof w.tmp, "%s.tmp", w.path);
+        if (len < 0)
+            return sph_case_fail(r->c, SPH_ERR_ARG, "restart: %s: not a stream CSV of the checkpoint's run",
+                                 file), -1;
+        errno = 0;
+        w.fd = open(w.path, O_WRONLY | O_APPEND);
+        if (w.fd < 0 && errno == ENOENT) { /* gone: a new one, its rows from the restart on */
+            fprintf(stderr, "%s: %s not found: a new one, its rows from the restart on\n", r->c->name,
+                    w.path);
+            if (sph_case_csv_open(r->c, &w, file, header, 0)) return sph_case_csv_close(r->c, &w), -1;
+        } else if (w.fd < 0 || fstat(w.fd, &sb) != 0 || (long)sb.st_size < len || ftruncate(w.fd, len) != 0) {
+            sph_case_fail(r->c, SPH_ERR_IO, "restart: %s: %s", w.path, w.fd < 0 || errno ? strerror(errno) :
+                          "shorter than the checkpoint's run had written it: not that run's file");
+            return sph_case_csv_close(r->c, &w), -1;
+        }
+    } else if (sph_case_csv_open(r->c, &w, file, header, atomic)) {
         sph_case_csv_close(r->c, &w);
         return -1;
     }
@@ -352,7 +659,7 @@ static inline int sph_run_table(sph_run *r, const char *file, const char *header
 /* 1 (once per output time) when CSV id's row is due at s.t. */
 static inline int sph_run_due(sph_run *r, int id)
 {
-    if (id < 0 || id >= r->ncsv || r->c->status) return 0;
+    if (id < 0 || id >= r->ncsv || r->c->status || r->pending) return 0;
     return r->csv_clock[id] < 0 || sph_case_due(r->c, r->csv_clock[id], r->s->t);
 }
 
@@ -368,6 +675,7 @@ static inline int sph_run_row(sph_run *r, int id, const char *fmt, ...)
     int m;
     va_list ap;
     if (id < 0 || id >= r->ncsv) return SPH_ERR_ARG;
+    if (r->pending) return SPH_OK; /* a restart's first pass: the checkpointed run wrote these rows */
     va_start(ap, fmt);
     m = vsnprintf(row, sizeof row, fmt, ap);
     va_end(ap);
@@ -393,7 +701,7 @@ static inline int sph__run_stop(sph_run *r)
  * c.frame). */
 static inline int sph_run_frame_due(const sph_run *r)
 {
-    return !r->c->status && sph_case_is_due(r->c, r->clock, r->s->t);
+    return !r->c->status && !r->pending && sph_case_is_due(r->c, r->clock, r->s->t);
 }
 
 /* Before a step: the frame due at s.t; 0 at t_end or after a failure
@@ -402,14 +710,62 @@ static inline int sph_run_go(sph_run *r)
 {
     sph_case *c = r->c;
     sph_isph *s = r->s;
-    if (!r->looping) r->t0 = sph_case_clock();
-    r->looping = 1;
+    char path[1400];
+    sph_error e;
+    int done, due = 0;
+    if (!r->looping) {
+        r->t0 = sph_case_clock();
+        r->looping = 1;
+        if (r->pending && !c->status && sph__run_load(r)) return sph__run_stop(r);
+    }
     if (r->stopped) return 0;
     if (!c->status && sph_case_due(c, r->clock, s->t))
         sph_case_frame(c, s->t, s->n, (const double (*)[3])s->x, r->nf, r->f);
-    if (c->status || sph_case_done(c, s->t)) return sph__run_stop(r);
+    if (c->status) return sph__run_stop(r);
+    done = sph_case_done(c, s->t) || (r->t_stop > 0 && s->t >= r->t_stop - 1e-9 * c->t_end);
+    if (r->checkpoint > 0 && s->t >= r->ck_next * r->checkpoint - 1e-9 * c->t_end) {
+        due = 1;
+        while (s->t >= r->ck_next * r->checkpoint - 1e-9 * c->t_end) r->ck_next++;
+    }
+    if (sph__run_snapshot(r) != SPH_OK) return sph__run_stop(r);
+    if ((due || (done && (r->checkpoint > 0 || r->t_stop > 0))) &&
+        sph_ckpt_save_mem(&r->last, sph_case_path(c, "checkpoint.bin", path, sizeof path), &e) != SPH_OK) {
+        sph_case_fail(c, e.status, "%s", e.msg);
+        return sph__run_stop(r);
+    }
+    if (done && !sph_case_done(c, s->t))
+        fprintf(stderr, "%s: stopped at t = %.9g s (t_stop), step %ld: restart=%s continues\n", c->name, s->t,
+                s->step, path);
+    if (done) return sph__run_stop(r);
     sph_isph_limit_dt(s, sph_case_dt_cap(c, s->t, s->dt), "output time");
     return 1;
+}
+
+/* After a failed step: the state it started from into checkpoint_failed.bin
+ * and, loaded back, into last_good.vtu (the frame's fields); both named. */
+static inline void sph__run_failed(sph_run *r)
+{
+    sph_case *c = r->c;
+    char ck[1400], vtu[1400];
+    sph_error e;
+    sph_ckpt_reader rd;
+    int st;
+    if (!r->last.done) return;
+    sph_case_path(c, "checkpoint_failed.bin", ck, sizeof ck);
+    if (sph_ckpt_save_mem(&r->last, ck, &e) != SPH_OK) {
+        fprintf(stderr, "%s: the last good state not written: %s\n", c->name, e.msg);
+        return;
+    }
+    r->s->begun = 0; /* the failed step is abandoned (a case's own step may fail between begin and finish) */
+    st = sph_ckpt_open_read(&rd, ck);
+    if (st == SPH_OK) st = sph_restart_get(&rd, r->s, r->th);
+    sph_ckpt_close_read(&rd);
+    sph_case_path(c, "last_good.vtu", vtu, sizeof vtu);
+    if (st == SPH_OK)
+        st = sph_vtk_write_points(vtu, r->s->n, (const double (*)[3])r->s->x, r->nf, r->f);
+    fprintf(stderr, "%s: step %ld (from t = %.9g s) failed; the state before it: %s (restart= continues "
+            "from it)%s%s\n", c->name, r->last_step, r->last_t, ck,
+            st == SPH_OK ? ", its frame " : "", st == SPH_OK ? vtu : "");
 }
 
 /* After a step with status st and message msg: a failure reported (0);
@@ -417,7 +773,10 @@ static inline int sph_run_go(sph_run *r)
 static inline int sph_run_stepped(sph_run *r, int st, const char *msg)
 {
     sph_isph *s = r->s;
-    if (sph_run_check(r, st, msg)) return sph__run_stop(r);
+    if (sph_run_check(r, st, msg)) {
+        sph__run_failed(r);
+        return sph__run_stop(r);
+    }
     r->cg_sum += s->ppe_iter;
     if (s->ppe_iter > r->cg_max) r->cg_max = s->ppe_iter;
     sph_case_progress(r->c, s->step, s->t, s->dt, s->ppe_iter);
@@ -457,6 +816,9 @@ static inline int sph_run_end(sph_run *r, const char *fmt, ...)
     for (k = 0; k < r->ncsv; k++) sph_case_csv_close(r->c, &r->csv[k]);
     r->ncsv = 0;
     st = sph_case_end(r->c, SPH_OK, "%s", line);
+    if (r->pending) sph_ckpt_close_read(&r->rd);
+    r->pending = 0;
+    sph_ckpt_free_mem(&r->last);
     for (k = 0; k < r->narr; k++) free(r->arr[k]);
     r->narr = 0;
     if (r->s) sph_isph_free(r->s);

@@ -26,7 +26,17 @@
  *     announcing each frame and the table written whole at the end; the
  *     failure message ("raise mirrors=" only where the case has mirrors,
  *     and from a pipe too coarse for its mirror capacity);
- *     an allocation failure reported; sph_case_auto.
+ *     an allocation failure reported; sph_case_auto;
+ *   - restart (sph_run.h's restart=, checkpoint=, t_stop=): taylor_green
+ *     and injury_pipe (the thrombus model's state) run to t_end, and again
+ *     stopped at t_stop then continued from its checkpoint: every file
+ *     (checkpoint, frames, .pvd, CSVs) and the summary byte for byte the
+ *     same; a CSV that a later, lost part of the run had lengthened is cut
+ *     back to the checkpoint (a naive append is shown to repeat rows); a
+ *     foreign, truncated, corrupt file, another case's checkpoint and other
+ *     parameters refused with the reason, before anything is written; a
+ *     failed step leaves checkpoint_failed.bin and last_good.vtu, and the
+ *     run continued from it with a larger capacity ends as a fresh one.
  */
 #define _POSIX_C_SOURCE 200112L
 #include "sph/sph_run.h"
@@ -125,6 +135,9 @@ static const bad_line BAD[] = {
     {"taylor_green", "shift=fick", "shift"}, {"poiseuille", "dim=3 mirrors=0.1", "mirrors"},
     {"injury_pipe", "tol=1e-6", "tol"}, {"injury_pipe", "cfl=0.2", "cfl"}, /* rows it has not */
     {"taylor_green", "mirrors=2", "mirrors"}, {"poiseuille", "rho=1000", "rho"},
+    /* sph_run.h's restart rows */
+    {"taylor_green", "checkpoint=-1", "checkpoint"}, {"injury_pipe", "t_stop=-0.1", "t_stop"},
+    {"poiseuille", "checkpoint=abc", "checkpoint"}, {"pipe_tracer", "restart=a restart=b", "restart"},
 };
 
 static void examples_args(void)
@@ -611,6 +624,164 @@ static void run_failures(void)
     capture_end();
 }
 
+/* ---- restart ------------------------------------------------------------- */
+
+/* 1 when the two files hold the same bytes (and both exist). */
+static int same_file(const char *a, const char *b)
+{
+    static char x[1 << 20], y[1 << 20];
+    long n = slurp(a, x, sizeof x), m = slurp(b, y, sizeof y);
+    return n >= 0 && n == m && n < (long)sizeof x - 1 && memcmp(x, y, (size_t)n) == 0;
+}
+
+/* Runs "out/bin/<cmd> out=DIR/<dir>" with stdout, stderr into DIR/<dir>.out, .err; its exit status. */
+static int run_in(const char *dir, const char *cmd)
+{
+    char line[1024];
+    int rc;
+    snprintf(line, sizeof line, "OMP_NUM_THREADS=1 out/bin/%s out=" DIR "/%s >" DIR "/%s.out 2>" DIR "/%s.err",
+             cmd, dir, dir, dir);
+    rc = system(line);
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+/* Every file of folder a (names given) the same in folder b. */
+static int same_files(const char *a, const char *b, const char *const *names, int n)
+{
+    char pa[256], pb[256];
+    int k, ok = 1;
+    for (k = 0; k < n; k++) {
+        snprintf(pa, sizeof pa, DIR "/%s/%s", a, names[k]);
+        snprintf(pb, sizeof pb, DIR "/%s/%s", b, names[k]);
+        if (!same_file(pa, pb)) { printf("  differs: %s %s\n", pa, pb); ok = 0; }
+    }
+    return ok;
+}
+
+/* The summary line (stdout) up to "wall time" (the only figure that may differ). */
+static int same_summary(const char *a, const char *b)
+{
+    static char x[4096], y[4096];
+    char pa[256], pb[256], *w;
+    snprintf(pa, sizeof pa, DIR "/%s.out", a);
+    snprintf(pb, sizeof pb, DIR "/%s.out", b);
+    if (slurp(pa, x, sizeof x) <= 0 || slurp(pb, y, sizeof y) <= 0) return 0;
+    if ((w = strstr(x, "wall time"))) *w = 0;
+    if ((w = strstr(y, "wall time"))) *w = 0;
+    return x[0] && !strcmp(x, y);
+}
+
+static const char *const TG_FILES[] = {
+    "checkpoint.bin", "error.csv", "taylor_green.pvd", "frame_0000.vtu", "frame_0003.vtu", "frame_0005.vtu",
+    "frame_0006.vtu", "frame_0008.vtu", "frame_0010.vtu"};
+static const char *const IP_FILES[] = {
+    "checkpoint.bin", "history.csv", "slice_thrombus.csv", "injury_pipe.pvd", "frame_0000.vtu",
+    "frame_0006.vtu", "frame_0007.vtu", "frame_0008.vtu", "walls.vtu"};
+
+static void restart_runs(void)
+{
+    static char buf[1 << 16], pre[1 << 16];
+    const char *tg = "taylor_green nx=16 t_end=0.02 checkpoint=0.005";
+    char cmd[512];
+    long n, len0;
+    int k, rc;
+    /* Taylor-Green: whole, and stopped at t_stop = 0.011 (not an output time) then continued */
+    CHECK_EQ_INT(run_in("tgA", tg), 0);
+    snprintf(cmd, sizeof cmd, "%s t_stop=0.011", tg);
+    CHECK_EQ_INT(run_in("tgB", cmd), 0);
+    slurp(DIR "/tgB.err", buf, sizeof buf);
+    CHECK(strstr(buf, "stopped at t = 0.012 s (t_stop)") != NULL); /* the first step end past 0.011 */
+    CHECK(!exists(DIR "/tgB/frame_0007.vtu"));
+    snprintf(cmd, sizeof cmd, "%s restart=" DIR "/tgB/checkpoint.bin", tg);
+    CHECK_EQ_INT(run_in("tgB", cmd), 0);
+    slurp(DIR "/tgB.err", buf, sizeof buf);
+    CHECK(strstr(buf, "continued from " DIR "/tgB/checkpoint.bin at step 6, t = 0.012 s") != NULL);
+    CHECK(same_files("tgA", "tgB", TG_FILES, (int)(sizeof TG_FILES / sizeof TG_FILES[0])));
+    CHECK(same_summary("tgA", "tgB")); /* the KE fit continued (sph_run_state) */
+    /* A part of the run lost after its checkpoint: C = the state at 0.012 kept aside; the run goes on to
+     * 0.016 (its rows and frames are then in the folder), is "lost", and continues from C again. */
+    snprintf(cmd, sizeof cmd, "%s t_stop=0.011", tg);
+    CHECK_EQ_INT(run_in("tgC", cmd), 0);
+    CHECK_EQ_INT(system("cp " DIR "/tgC/checkpoint.bin " DIR "/tgC_at_0.012.bin"), 0);
+    len0 = slurp(DIR "/tgC/error.csv", buf, sizeof buf);
+    snprintf(cmd, sizeof cmd, "%s t_stop=0.016 restart=" DIR "/tgC_at_0.012.bin", tg);
+    CHECK_EQ_INT(run_in("tgC", cmd), 0);
+    n = slurp(DIR "/tgC/error.csv", pre, sizeof pre);
+    CHECK(n > len0 && exists(DIR "/tgC/frame_0008.vtu")); /* rows and frames past the checkpoint */
+    snprintf(cmd, sizeof cmd, "%s restart=" DIR "/tgC_at_0.012.bin", tg);
+    CHECK_EQ_INT(run_in("tgC", cmd), 0);
+    CHECK(same_files("tgA", "tgC", TG_FILES, (int)(sizeof TG_FILES / sizeof TG_FILES[0])));
+    { /* the naive rule, appending the continued rows to the file as found, repeats 0.014 and 0.016 */
+        long m = slurp(DIR "/tgC/error.csv", buf, sizeof buf), rows = 0, back = 0;
+        double t, last = -1;
+        char *c;
+        CHECK(m > len0 && n + (m - len0) < (long)sizeof pre);
+        memcpy(pre + n, buf + len0, (size_t)(m - len0));
+        pre[n + m - len0] = 0;
+        for (c = strchr(pre, '\n'); c && c[1]; c = strchr(c + 1, '\n')) {
+            t = strtod(c + 1, NULL);
+            back += t <= last;
+            last = t;
+            rows++;
+        }
+        CHECK(rows > 10 && back >= 1); /* the naive file goes back in time; the cut one (above) is tgA's */
+    }
+    /* injury_pipe: the thrombus model's state too (bonds and anchors exist at 0.008 s) */
+    CHECK_EQ_INT(run_in("ipA", "injury_pipe dx=5e-3 t_end=0.01 checkpoint=0.002"), 0);
+    CHECK_EQ_INT(run_in("ipB", "injury_pipe dx=5e-3 t_end=0.01 checkpoint=0.002 t_stop=0.008"), 0);
+    slurp(DIR "/ipB.out", buf, sizeof buf);
+    CHECK(strstr(buf, " 0 bonds") == NULL && strstr(buf, " 0 anchors") == NULL);
+    CHECK_EQ_INT(run_in("ipB", "injury_pipe dx=5e-3 t_end=0.01 checkpoint=0.002 restart=" DIR
+                        "/ipB/checkpoint.bin"), 0);
+    CHECK(same_files("ipA", "ipB", IP_FILES, (int)(sizeof IP_FILES / sizeof IP_FILES[0])));
+    CHECK(same_summary("ipA", "ipB"));
+    /* refused with the reason (exit status 2), before anything is written */
+    {
+        static const struct { const char *cmd, *why; } R[] = {
+            {"taylor_green nx=16 t_end=0.02 restart=" DIR "/tgA/error.csv", "not a sphclot checkpoint"},
+            {"taylor_green nx=16 t_end=0.02 restart=" DIR "/trunc.bin", "truncated"},
+            {"taylor_green nx=16 t_end=0.02 restart=" DIR "/flip.bin", "checksum mismatch"},
+            {"taylor_green nx=16 t_end=0.02 restart=" DIR "/none.bin", "cannot open"},
+            {"injury_pipe dx=5e-3 t_end=0.01 restart=" DIR "/tgA/checkpoint.bin",
+             "a checkpoint of the case taylor_green, not of injury_pipe"},
+            {"taylor_green nx=16 t_end=0.02 re=50 restart=" DIR "/tgA/checkpoint.bin",
+             "written by a run with re=100, this one has re=50"},
+            {"taylor_green nx=16 t_end=0.03 restart=" DIR "/tgA/checkpoint.bin", "t_end=0.02"},
+        };
+        FILE *f;
+        n = slurp(DIR "/tgA/checkpoint.bin", buf, sizeof buf);
+        CHECK(n > 1000 && n < (long)sizeof buf - 1);
+        if ((f = fopen(DIR "/trunc.bin", "wb"))) { fwrite(buf, 1, (size_t)n / 2, f); fclose(f); }
+        buf[n / 3] ^= 1;
+        if ((f = fopen(DIR "/flip.bin", "wb"))) { fwrite(buf, 1, (size_t)n, f); fclose(f); }
+        for (k = 0; k < (int)(sizeof R / sizeof R[0]); k++) {
+            rc = run_in("refused", R[k].cmd);
+            slurp(DIR "/refused.err", buf, sizeof buf);
+            CHECK_EQ_INT(rc, 2);
+            CHECK(strstr(buf, "restart: ") && strstr(buf, R[k].why));
+            if (!strstr(buf, R[k].why)) printf("  %s: %s", R[k].cmd, buf);
+            CHECK(!exists(DIR "/refused"));
+        }
+    }
+    /* a failed step: the state before it and its frame; continued with the capacity it asked for, the run
+     * ends as a fresh run with that capacity does */
+    rc = run_in("pf", "poiseuille dim=3 ny=4 nx=6 t_end=1e-4 mirrors=0.5");
+    slurp(DIR "/pf.err", buf, sizeof buf);
+    CHECK_EQ_INT(rc, 1);
+    CHECK(strstr(buf, "step 0 (from t = 0 s) failed; the state before it: " DIR "/pf/checkpoint_failed.bin") &&
+          strstr(buf, "its frame " DIR "/pf/last_good.vtu"));
+    CHECK(exists(DIR "/pf/last_good.vtu"));
+    CHECK_EQ_INT(run_in("pf", "poiseuille dim=3 ny=4 nx=6 t_end=1e-4 restart=" DIR "/pf/checkpoint_failed.bin"), 0);
+    slurp(DIR "/pf.err", buf, sizeof buf);
+    CHECK(strstr(buf, "the checkpoint's run had mirrors=0.5") != NULL); /* a change a restart may make */
+    CHECK_EQ_INT(run_in("pf2", "poiseuille dim=3 ny=4 nx=6 t_end=1e-4"), 0);
+    {
+        static const char *const f[] = {"error.csv", "profile.csv", "poiseuille.pvd", "frame_0010.vtu"};
+        CHECK(same_files("pf", "pf2", f, 4));
+        CHECK(!exists(DIR "/pf2/checkpoint.bin")); /* checkpoint=0: none */
+    }
+}
+
 int main(void)
 {
     system("rm -rf " DIR);
@@ -623,5 +794,6 @@ int main(void)
     poiseuille_run();
     run_loop();
     run_failures();
+    restart_runs();
     return CHECK_DONE();
 }
