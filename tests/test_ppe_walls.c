@@ -9,7 +9,8 @@
  * the coarsest its --help allows): CG alone does not converge (the first
  * step's system), and CG + the BiCGStab fallback (sph_ppe.h) does, to the
  * true residual |f - A psi| / |f| <= tol computed here independently with
- * sph_ppe_apply; then the run goes on for 0.05 s of flow.
+ * sph_ppe_apply; then, with the fallback on (the default), the run goes on
+ * for 0.05 s of flow.
  */
 #include "sph/sph_isph.h"
 #include "sph/sph_mesh_build.h"
@@ -70,22 +71,18 @@ int main(void)
     d.n_max = 2 * n0; d.mirror_cap = 6 * n0; d.u_blowup = 3.2; d.dt_max = 0.25 * dx / 0.32;
     CHECK_EQ_INT(sph_isph_init(&s, &d, n0), SPH_OK);
     memcpy(s.x, x0, (size_t)n0 * sizeof *x0);
-    /* the first step with the fallback (the default) */
+    /* the first step with CG alone: it fails, and the step stops right after
+     * the solve, so the system (the lists it borrows) is still the step's */
+    s.ppe.fallback = 0;
     st = sph_isph_step(&s);
-    CHECK_EQ_INT(st, SPH_OK);
-    if (st != SPH_OK) printf("  %s\n", s.err.msg);
-    /* the last system again, from a cold start: CG alone, then CG + BiCGStab */
+    printf("  CG alone: %s\n", s.err.msg);
+    CHECK_EQ_INT(st, SPH_ERR_NOCONV);
     na = s.ppe.n_fluid + s.ppe.n_mirror;
     psi = calloc((size_t)na, sizeof *psi);
     asym = asymmetry(&s.ppe);
     printf("  dx %g m: %d fluid, %d mirrors, asymmetry %.2e\n", dx, s.ppe.n_fluid, s.ppe.n_mirror, asym);
     CHECK(asym > 1e-5); /* the cause: not symmetric beyond rounding */
-    s.ppe.fallback = 0;
-    st = sph_ppe_solve(&s.ppe, s.rhs, psi, &res);
-    printf("  CG alone: %s after %d iterations, residual %.3g\n", sph_status_str(st), res.iterations,
-           res.residual);
-    CHECK_EQ_INT(st, SPH_ERR_NOCONV);
-    memset(psi, 0, (size_t)na * sizeof *psi);
+    /* the same system, cold start, CG + BiCGStab */
     s.ppe.fallback = 1;
     st = sph_ppe_solve(&s.ppe, s.rhs, psi, &res);
     printf("  CG + BiCGStab: %s after %d iterations (fallback %d), residual %.3g, independent %.3g\n",
@@ -94,7 +91,11 @@ int main(void)
     CHECK_EQ_INT(st, SPH_OK);
     CHECK_EQ_INT(res.fallback, 1);
     CHECK(true_residual(&s.ppe, s.rhs, psi) <= 1.01 * s.d.ppe_tol);
-    /* and the flow goes on: 0.05 s (5 ramp times) without a PPE failure */
+    sph_isph_free(&s);
+    /* and with the fallback (the default) the flow goes on: 0.05 s, 5 ramp times */
+    CHECK_EQ_INT(sph_isph_init(&s, &d, n0), SPH_OK);
+    memcpy(s.x, x0, (size_t)n0 * sizeof *x0);
+    st = SPH_OK;
     while (st == SPH_OK && s.t < 0.05) st = sph_isph_step(&s);
     CHECK_EQ_INT(st, SPH_OK);
     if (st != SPH_OK) printf("  t %g s: %s\n", s.t, s.err.msg);
