@@ -1,0 +1,348 @@
+/* sph_clot.h - measuring a clot: the attached clot's length, height,
+ * volume and exposed area, its solid, anchor and bond counts, the
+ * embolised solid, from particle positions, the solid flags and the spring
+ * network; and the step-face trigger region of a sudden expansion (3D
+ * triangles, 2D segments). The quantities of issue 13 and of the
+ * experiment it is compared with (thesis section 4.4; MODEL.md section 7).
+ *
+ * Needs sph_springs.h (and sph_domain.h, sph_status.h), sph_kernel.h and
+ * sph_mesh2d.h (and sph_mesh.h) beside it; libc and libm otherwise.
+ *
+ * Use: a complete program (a bonded pair on the wall y = 0, a loose particle)
+ *     #include <stdio.h>
+ *     #include "sph/sph_clot.h"
+ *     enum { N = 3 };
+ *     int main(void)
+ *     {
+ *         double dx = 1e-4;                                          // [m]
+ *         double x[N][3] = {{0.5e-4, 0.5e-4, 0}, {0.5e-4, 1.5e-4, 0}, {9e-4, 5e-4, 0}};
+ *         double foot[N][3] = {{0.5e-4, 0, 0}, {0.5e-4, 0, 0}, {9e-4, 0, 0}}; // wall points
+ *         unsigned char solid[N] = {1, 1, 1};
+ *         int64_t nb_start[N + 1] = {0, 1, 2, 2};                    // lists within 2h
+ *         int nb[2] = {1, 0};
+ *         sph_springs_desc sd = {0};
+ *         sph_springs net;
+ *         sph_clot_desc cd = {0};
+ *         sph_clot_metrics cm;
+ *         sph_error err;
+ *         sd.dx = dx; sd.k_e = 7.1; sd.dom.dim = 2;                  // [m], [Pa]
+ *         sd.anchor_dist = 0.6 * dx;                                 // [m] particle 0 only
+ *         if (sph_springs_init(&net, &sd) != SPH_OK) return 1;
+ *         sph_springs_bond_new_solids(&net, N, (const double (*)[3])x, solid, nb_start, nb);
+ *         sph_springs_anchor_new(&net, N, (const double (*)[3])x, solid,
+ *                                (const double (*)[3])foot);
+ *         cd.dom.dim = 2; cd.dx = dx;             // h 1.3 dx and V dx^2 by default
+ *         cd.x_step = 0; cd.wall = 0;             // [m] the step face x = 0, the wall y = 0
+ *         if (sph_clot_measure(&cd, N, 0, (const double (*)[3])x, NULL, solid, &net,
+ *                              NULL, NULL, &cm, &err) != SPH_OK) {  // lists NULL: brute force
+ *             fprintf(stderr, "%s\n", err.msg);
+ *             return 1;
+ *         }
+ *         printf("length %g m, height %g m, %d attached, %d embolised\n",
+ *                cm.length, cm.height, cm.attached, cm.embolised);  // 1e-4, 2e-4, 2, 1
+ *         sph_springs_free(&net);
+ *         return cm.attached != 2 || cm.embolised != 1;
+ *     }
+ *
+ * Geometry: the expansion runs along +x with its axis on y = z = 0
+ * (sph_mesh_build_expansion), the step face at x = desc.x_step. 3D: the
+ * downstream wall is the cylinder r = desc.wall = R2 (r^2 = y^2 + z^2).
+ * 2D (the planar step, sph_mesh2d_build_step): the wall the clot sits on is
+ * the line y = desc.wall.
+ *
+ * Measures (of the attached clot: the solid particles connected through
+ * bonds to a particle with a wall anchor; union-find over the bonds):
+ *   length  [m]  max (x_i - x_step) + dx / 2: to the outer face of the
+ *                farthest particle, so that a block of N lattice layers
+ *                against the step face measures N dx (0: no attached solid);
+ *   height  [m]  3D: R2 - min r_i + dx / 2; 2D: max |y_i - wall| + dx / 2
+ *                (the same half spacing: M layers on the wall measure M dx);
+ *   volume  [m^dim] attached count x V (V = desc.V, 0: dx^dim; 2D: per
+ *                unit depth);
+ *   area    [m^(dim-1)] exposed area, the coarea estimate
+ *                A = sum_i V_i |grad c|_i,
+ *                grad c_i = sum_j V_j (c_j - c_i) grad_i W_ij,
+ *                c = 1 on the attached clot, 0 on every other particle
+ *                (fluid and embolised solid), the sum over the real
+ *                particles i < n, j over real particles and mirrors (a
+ *                mirror takes the c of its source: the wall continues the
+ *                field, so the clot's faces on a wall carry no gradient and
+ *                a face meeting the wall keeps its full kernel). For a flat
+ *                interface the smoothed indicator c~ = c * W is monotone
+ *                across it and integral |grad c~| dn = 1 (the coarea
+ *                formula): A is the interface area, blurred over 2h; convex
+ *                corners and edges lose a fraction of h per unit length
+ *                (tests/test_clot.c measures it). Without mirrors (nm = 0)
+ *                the faces next to a wall lose up to half their kernel
+ *                there: expect A low by about h x (the contact line's
+ *                length);
+ *   exposed      attached particles with a particle outside the clot (c = 0,
+ *                real or mirror) closer than 1.5 dx: the surface layer (on a
+ *                lattice: face and edge neighbours; a lower bound of the
+ *                area in particles, A / dx^(dim-1) counts each face);
+ *   solid, attached, embolised = solid - attached (solid in groups with no
+ *   anchor: torn off or never attached), groups, emboli (bonded groups,
+ *   those without an anchor; an isolated solid is a group of one), anchors,
+ *   bonds (the network's counts), volume_embolised.
+ *
+ * Trigger region (sph_clot_step_face, sph_clot_step_face2d): the no-slip
+ * (adherence) triangles whose unit normal lies along x (|n_x| > 1 - 1e-9)
+ * with all three nodes within tol of x = x0: the annular step face of the
+ * expansion, pi (R2^2 - R1^2) for the circles' inscribed polygons; 2D the
+ * step's vertical segments. They get region tag `region` (the injured
+ * region of sph_thrombus.h) when region >= 0; the return value is their
+ * count, *area (or *length) their total.
+ *
+ * Conventions: SI units; positions rows of double[3] (2D: z = 0), real
+ * particles 0 .. n-1 then mirrors n .. n+nm-1 (msrc[k] the source of
+ * mirror n + k, as sph_isph's msrc[n + k]); neighbour lists CSR over
+ * n + nm rows as sph_cells.h builds them (radius 2h; rows of mirrors are
+ * not read), or NULL: brute force, O((n + nm) n), for tests and small
+ * clouds. Bonds and anchors are read from the network (sph_springs.h):
+ * bond[b].i, .j and anchor[a].i, particle indices < n. Errors: SPH_ERR_ARG
+ * (bad desc, NULL array, index out of range), SPH_ERR_NOMEM; the reason in
+ * *err.
+ *
+ * References: thesis section 4.4 (the step, its clot's length and height);
+ * MODEL.md section 7 (the measured band: Yang, Neuberger & Manning 2021);
+ * Federer (1959) / the coarea formula for the area; Tarjan (1975) J. ACM
+ * 22:215 (union-find with path halving).
+ *
+ * History: 2026-12 first version.
+ */
+#ifndef SPH_CLOT_H
+#define SPH_CLOT_H
+
+#ifndef SPH_SPRINGS_H
+#include "sph_springs.h"
+#endif
+#ifndef SPH_KERNEL_H
+#include "sph_kernel.h"
+#endif
+#ifndef SPH_MESH2D_H
+#include "sph_mesh2d.h"
+#endif
+#if !defined(SPH_SPRINGS_H) || !defined(SPH_KERNEL_H) || !defined(SPH_MESH2D_H)
+#error "sph_clot.h needs sph_springs.h, sph_kernel.h and sph_mesh2d.h (and theirs) beside it"
+#endif
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+/* Settings; zero means the documented default. */
+typedef struct sph_clot_desc {
+    sph_domain dom; /* dim (0: 3), h [m] (0: 1.3 dx), periods (as the flow's) */
+    double dx;      /* [m] particle spacing; > 0 */
+    double V;       /* [m^dim] particle volume (0: dx^dim) */
+    double x_step;  /* [m] the step face's x */
+    double wall;    /* [m] 3D: the downstream radius R2; 2D: the wall's y */
+} sph_clot_desc;
+
+typedef struct sph_clot_metrics {
+    double length;   /* [m] attached clot, from the step face */
+    double height;   /* [m] attached clot, from the wall */
+    double volume;   /* [m^dim] attached count x V */
+    double area;     /* [m^(dim-1)] exposed area (coarea estimate) */
+    double volume_embolised; /* [m^dim] */
+    int solid, attached, embolised, exposed;
+    int groups, emboli;      /* bonded groups of solid, those without anchor */
+    int64_t anchors, bonds;
+} sph_clot_metrics;
+
+static inline int sph__clot_find(int *p, int i)
+{
+    while (p[i] != i) { p[i] = p[p[i]]; i = p[i]; }
+    return i;
+}
+
+/* g <- B^-T g... the corrected gradient: B = -sum_j V_j x_ij (x) grad_i W_ij
+ * (I on a complete, regular neighbourhood; Bonet & Lok 1999) maps the
+ * gradient of a linear field to B^T grad f: solve B^T y = g (dim x dim);
+ * g is left as it is when B is singular (det below 1e-6 of its scale). */
+static inline void sph__clot_correct(double B[3][3], int dim, double g[3])
+{
+    double y[3];
+    if (dim == 2) {
+        double det = B[0][0] * B[1][1] - B[0][1] * B[1][0];
+        double sc = B[0][0] * B[0][0] + B[1][1] * B[1][1];
+        if (!(fabs(det) > 1e-6 * sc)) return;
+        y[0] = (B[1][1] * g[0] - B[1][0] * g[1]) / det;
+        y[1] = (-B[0][1] * g[0] + B[0][0] * g[1]) / det;
+        g[0] = y[0]; g[1] = y[1];
+    } else {
+        double T[3][3], det, sc = 0;
+        int p, q;
+        for (p = 0; p < 3; p++)
+            for (q = 0; q < 3; q++) { T[p][q] = B[q][p]; sc += T[p][q] * T[p][q]; }
+        det = T[0][0] * (T[1][1] * T[2][2] - T[1][2] * T[2][1]) -
+              T[0][1] * (T[1][0] * T[2][2] - T[1][2] * T[2][0]) +
+              T[0][2] * (T[1][0] * T[2][1] - T[1][1] * T[2][0]);
+        if (!(fabs(det) > 1e-6 * sc * sqrt(sc))) return;
+        for (p = 0; p < 3; p++) { /* Cramer */
+            double M[3][3];
+            int r, s;
+            for (r = 0; r < 3; r++)
+                for (s = 0; s < 3; s++) M[r][s] = s == p ? g[r] : T[r][s];
+            y[p] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
+                    M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+                    M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) / det;
+        }
+        g[0] = y[0]; g[1] = y[1]; g[2] = y[2];
+    }
+}
+
+/* Measures the clot (see the top comment). x: n + nm rows; msrc: nm
+ * sources (NULL if nm = 0); solid: n flags; nb_start/nb: CSR lists within
+ * 2h over n + nm rows, or both NULL (brute force). */
+static inline int sph_clot_measure(const sph_clot_desc *desc, int n, int nm,
+                                   const double (*x)[3], const int *msrc,
+                                   const unsigned char *solid, const sph_springs *net,
+                                   const int64_t *nb_start, const int *nb,
+                                   sph_clot_metrics *out, sph_error *err)
+{
+    sph_clot_desc d;
+    int *par = NULL, *has = NULL, i, k, nt = n + nm;
+    unsigned char *c = NULL;
+    double lmax = -INFINITY, hmax = -INFINITY, rmin = INFINITY, s2;
+    int64_t b;
+    sph_error_clear(err);
+    if (!desc || !out || n < 0 || nm < 0 || (n > 0 && (!x || !solid)) || !net ||
+        (nm > 0 && !msrc) || (!nb_start) != (!nb))
+        return sph_error_set(err, SPH_ERR_ARG, -1, "clot: NULL argument or negative count");
+    d = *desc;
+    if (!(d.dx > 0) || !isfinite(d.dx))
+        return sph_error_set(err, SPH_ERR_ARG, -1, "clot: dx %g must be > 0", d.dx);
+    if (d.dom.h == 0) d.dom.h = 1.3 * d.dx;
+    if (sph_domain_resolve(&d.dom, &d.dom) != SPH_OK)
+        return sph_error_set(err, SPH_ERR_ARG, -1, "clot: bad domain (dim 2 or 3, h > 0)");
+    if (d.V == 0) d.V = d.dom.dim == 2 ? d.dx * d.dx : d.dx * d.dx * d.dx;
+    if (!(d.V > 0)) return sph_error_set(err, SPH_ERR_ARG, -1, "clot: V %g must be > 0", d.V);
+    for (k = 0; k < nm; k++)
+        if (msrc[k] < 0 || msrc[k] >= n)
+            return sph_error_set(err, SPH_ERR_ARG, n + k, "clot: mirror %d: source %d not in 0..%d",
+                                 n + k, msrc[k], n - 1);
+    memset(out, 0, sizeof *out);
+    out->anchors = net->nanchor;
+    out->bonds = net->nbond;
+    par = (int *)malloc((size_t)(n > 0 ? n : 1) * sizeof *par);
+    has = (int *)calloc((size_t)(n > 0 ? n : 1), sizeof *has);
+    c = (unsigned char *)calloc((size_t)(nt > 0 ? nt : 1), 1);
+    if (!par || !has || !c) {
+        free(par); free(has); free(c);
+        return sph_error_set(err, SPH_ERR_NOMEM, -1, "clot: out of memory (%d particles)", nt);
+    }
+    for (i = 0; i < n; i++) par[i] = i;
+    for (b = 0; b < net->nbond; b++) {
+        int p = net->bond[b].i, q = net->bond[b].j;
+        if (p < 0 || p >= n || q < 0 || q >= n) {
+            free(par); free(has); free(c);
+            return sph_error_set(err, SPH_ERR_ARG, (long)b, "clot: bond %ld: (%d, %d) not in 0..%d",
+                                 (long)b, p, q, n - 1);
+        }
+        p = sph__clot_find(par, p); q = sph__clot_find(par, q);
+        if (p != q) par[p < q ? q : p] = p < q ? p : q;
+    }
+    for (b = 0; b < net->nanchor; b++) {
+        int p = net->anchor[b].i;
+        if (p < 0 || p >= n) {
+            free(par); free(has); free(c);
+            return sph_error_set(err, SPH_ERR_ARG, (long)b, "clot: anchor %ld: particle %d not in 0..%d",
+                                 (long)b, p, n - 1);
+        }
+        has[sph__clot_find(par, p)] = 1;
+    }
+    /* groups: one root each (bonds join solids only) */
+    for (i = 0; i < n; i++) {
+        int r = sph__clot_find(par, i);
+        if (!solid[i]) continue;
+        out->solid++;
+        if (r == i) { out->groups++; if (!has[i]) out->emboli++; }
+        if (has[r]) {
+            c[i] = 1;
+            out->attached++;
+            lmax = fmax(lmax, x[i][0] - d.x_step);
+            if (d.dom.dim == 2) hmax = fmax(hmax, fabs(x[i][1] - d.wall));
+            else rmin = fmin(rmin, sqrt(x[i][1] * x[i][1] + x[i][2] * x[i][2]));
+        }
+    }
+    for (k = 0; k < nm; k++) c[n + k] = c[msrc[k]];
+    out->embolised = out->solid - out->attached;
+    out->volume = out->attached * d.V;
+    out->volume_embolised = out->embolised * d.V;
+    if (out->attached > 0) {
+        out->length = lmax + 0.5 * d.dx;
+        out->height = (d.dom.dim == 2 ? hmax : d.wall - rmin) + 0.5 * d.dx;
+    }
+    /* exposed area: sum_i V_i |B_i^-1 sum_j V_j (c_j - c_i) grad W_ij| */
+    s2 = 2.25 * d.dx * d.dx;
+    for (i = 0; i < n && out->attached > 0; i++) {
+        double g[3] = {0, 0, 0}, B[3][3] = {{0}}, e[3], gw[3], r2, h2 = 4 * d.dom.h * d.dom.h;
+        int64_t a0 = nb_start ? nb_start[i] : 0, a1 = nb_start ? nb_start[i + 1] : nt, a;
+        int near = 0, any = 0, p, q;
+        for (a = a0; a < a1; a++) {
+            int j = nb ? nb[a] : (int)a;
+            if (j == i) continue;
+            r2 = sph_domain_xij(&d.dom, x[i], x[j], e);
+            if (r2 >= h2) continue;
+            sph_kernel_grad(e, d.dom.h, d.dom.dim, gw);
+            for (p = 0; p < 3; p++)
+                for (q = 0; q < 3; q++) B[p][q] -= d.V * e[p] * gw[q];
+            if (c[j] == c[i]) continue;
+            for (k = 0; k < 3; k++) g[k] += d.V * (c[j] - c[i]) * gw[k];
+            any = 1;
+            if (c[i] && r2 < s2) near = 1;
+        }
+        if (any) {
+            sph__clot_correct(B, d.dom.dim, g);
+            out->area += d.V * sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        }
+        out->exposed += near;
+    }
+    free(par); free(has); free(c);
+    return SPH_OK;
+}
+
+/* The step face of a 3D mesh: adherence triangles with normal along x and
+ * all nodes within tol [m] of x = x0; retagged `region` if region >= 0.
+ * Returns their count (>= 0) or SPH_ERR_ARG; *area [m^2] (may be NULL). */
+static inline int sph_clot_step_face(sph_mesh *m, double x0, double tol, int region,
+                                     double *area)
+{
+    int t, k, cnt = 0;
+    double a = 0;
+    if (!m || !(tol >= 0) || !isfinite(x0)) return SPH_ERR_ARG;
+    for (t = 0; t < m->nt; t++) {
+        int on = m->cond[t] == SPH_MESH_ADHERENCE && fabs(m->plane[t][0]) > 1 - 1e-9;
+        for (k = 0; k < 3 && on; k++)
+            if (!(fabs(m->x[m->tri[t][k]][0] - x0) <= tol)) on = 0;
+        if (!on) continue;
+        cnt++;
+        a += m->area[t];
+        if (region >= 0) m->region[t] = region;
+    }
+    if (area) *area = a;
+    return cnt;
+}
+
+/* The 2D analogue: adherence segments with normal along x and both nodes
+ * within tol [m] of x = x0; *length [m] their total (may be NULL). */
+static inline int sph_clot_step_face2d(sph_mesh2d *m, double x0, double tol, int region,
+                                       double *length)
+{
+    int s, cnt = 0;
+    double l = 0;
+    if (!m || !(tol >= 0) || !isfinite(x0)) return SPH_ERR_ARG;
+    for (s = 0; s < m->ns; s++) {
+        if (m->cond[s] != SPH_MESH_ADHERENCE || !(fabs(m->line[s][0]) > 1 - 1e-9) ||
+            !(fabs(m->x[m->seg[s][0]][0] - x0) <= tol) || !(fabs(m->x[m->seg[s][1]][0] - x0) <= tol))
+            continue;
+        cnt++;
+        l += m->len[s];
+        if (region >= 0) m->region[s] = region;
+    }
+    if (length) *length = l;
+    return cnt;
+}
+
+#endif /* SPH_CLOT_H */
