@@ -61,7 +61,9 @@
  *                unit depth);
  *   area    [m^(dim-1)] exposed area, the coarea estimate
  *                A = sum_i V_i |grad c|_i,
- *                grad c_i = sum_j V_j (c_j - c_i) grad_i W_ij,
+ *                grad c_i = B_i^-T sum_j V_j (c_j - c_i) grad_i W_ij,
+ *                B_i = -sum_j V_j x_ij (x) grad_i W_ij (the corrected
+ *                gradient, Bonet & Lok 1999: exact for a linear field),
  *                c = 1 on the attached clot, 0 on every other particle
  *                (fluid and embolised solid), the sum over the real
  *                particles i < n, j over real particles and mirrors (a
@@ -70,12 +72,17 @@
  *                a face meeting the wall keeps its full kernel). For a flat
  *                interface the smoothed indicator c~ = c * W is monotone
  *                across it and integral |grad c~| dn = 1 (the coarea
- *                formula): A is the interface area, blurred over 2h; convex
- *                corners and edges lose a fraction of h per unit length
- *                (tests/test_clot.c measures it). Without mirrors (nm = 0)
- *                the faces next to a wall lose up to half their kernel
- *                there: expect A low by about h x (the contact line's
- *                length);
+ *                formula): A is the interface area, blurred over 2h.
+ *                Measured (tests/test_clot.c): a flat face on the lattice
+ *                exactly (the uncorrected sum gives the lattice's moment
+ *                instead, 0.974 at h = 1.3 dx, 0.997 at 1.5 dx); a convex
+ *                90 degree corner in 2D loses 0.42 h; a cubic-lattice
+ *                annulus on a pipe wall reads 1.4 % low (0.16 h per unit
+ *                length of its convex edge, staircase included); a lattice jittered by
+ *                up to 0.1 dx reads 2.1 % high (the rough interface).
+ *                Without mirrors (nm = 0) the correction B_i^-1 makes up
+ *                for most of the missing support next to a wall: the 2D
+ *                test block reads 16.63 dx against 16.45 with mirrors;
  *   exposed      attached particles with a particle outside the clot (c = 0,
  *                real or mirror) closer than 1.5 dx: the surface layer (on a
  *                lattice: face and edge neighbours; a lower bound of the
@@ -84,6 +91,16 @@
  *   anchor: torn off or never attached), groups, emboli (bonded groups,
  *   those without an anchor; an isolated solid is a group of one), anchors,
  *   bonds (the network's counts), volume_embolised.
+ *
+ * Reattachment (sph_clot_wallflow_*): the axial velocity of the wall
+ * layer (2D |y - wall| < band, 3D R2 - r < band) summed into bins of width
+ * w along x from x0 (the step face), over as many calls as the caller
+ * makes (a time average); the reattachment is the last change of the bin
+ * means from backflow (u_x < 0) to forward flow, interpolated linearly
+ * between the bin centres (the issue's "last sign change of u_x in the
+ * near-wall layer of the outer wall"; a corner eddy next to the step,
+ * forward flow at the wall, is passed over). The length the clot grows
+ * into (thesis 4.4: it stops near the reattachment).
  *
  * Trigger region (sph_clot_step_face, sph_clot_step_face2d): the no-slip
  * (adherence) triangles whose unit normal lies along x (|n_x| > 1 - 1e-9)
@@ -104,6 +121,8 @@
  * *err.
  *
  * References: thesis section 4.4 (the step, its clot's length and height);
+ * Bonet & Lok (1999) Comput. Methods Appl. Mech. Eng. 180:97 (the
+ * corrected gradient);
  * MODEL.md section 7 (the measured band: Yang, Neuberger & Manning 2021);
  * Federer (1959) / the coarea formula for the area; Tarjan (1975) J. ACM
  * 22:215 (union-find with path halving).
@@ -343,6 +362,82 @@ static inline int sph_clot_step_face2d(sph_mesh2d *m, double x0, double tol, int
     }
     if (length) *length = l;
     return cnt;
+}
+
+/* ------------------------------------------------------------------ */
+/* The recirculation behind the step: reattachment                      */
+
+/* Bins of the axial velocity in the wall layer (|y - wall| < band in 2D,
+ * R2 - r < band in 3D) along x0 <= x < x0 + nbin w, summed over calls (a
+ * time average when called every step or every k steps). */
+typedef struct sph_clot_wallflow {
+    int nbin;
+    double x0, w, band; /* [m] */
+    double *sum;        /* [nbin] sum of u_x [m/s] */
+    long *cnt;          /* [nbin] samples */
+} sph_clot_wallflow;
+
+static inline void sph_clot_wallflow_free(sph_clot_wallflow *f)
+{
+    free(f->sum); free(f->cnt);
+    memset(f, 0, sizeof *f);
+}
+
+/* nbin bins of width w [m] from x0 [m]; band [m] the layer's depth (e.g.
+ * dx: the first particle layer). SPH_ERR_ARG or SPH_ERR_NOMEM. */
+static inline int sph_clot_wallflow_init(sph_clot_wallflow *f, double x0, double w, int nbin,
+                                         double band)
+{
+    memset(f, 0, sizeof *f);
+    if (!(w > 0) || nbin < 2 || !(band > 0) || !isfinite(x0)) return SPH_ERR_ARG;
+    f->sum = (double *)calloc((size_t)nbin, sizeof *f->sum);
+    f->cnt = (long *)calloc((size_t)nbin, sizeof *f->cnt);
+    if (!f->sum || !f->cnt) { sph_clot_wallflow_free(f); return SPH_ERR_NOMEM; }
+    f->nbin = nbin; f->x0 = x0; f->w = w; f->band = band;
+    return SPH_OK;
+}
+
+static inline void sph_clot_wallflow_reset(sph_clot_wallflow *f)
+{
+    memset(f->sum, 0, (size_t)f->nbin * sizeof *f->sum);
+    memset(f->cnt, 0, (size_t)f->nbin * sizeof *f->cnt);
+}
+
+/* Adds the u_x of the wall-layer particles among the n (desc: dim, wall;
+ * 2D the wall y = desc->wall, 3D the cylinder r = desc->wall). */
+static inline void sph_clot_wallflow_add(sph_clot_wallflow *f, const sph_clot_desc *desc, int n,
+                                         const double (*x)[3], const double (*u)[3])
+{
+    int i, dim = desc->dom.dim ? desc->dom.dim : 3;
+    for (i = 0; i < n; i++) {
+        double dw = dim == 2 ? fabs(x[i][1] - desc->wall)
+                             : desc->wall - sqrt(x[i][1] * x[i][1] + x[i][2] * x[i][2]);
+        double b = floor((x[i][0] - f->x0) / f->w);
+        if (!(dw < f->band) || !(b >= 0) || !(b < f->nbin)) continue;
+        f->sum[(int)b] += u[i][0];
+        f->cnt[(int)b]++;
+    }
+}
+
+/* Reattachment [m, from x0]: the last change of the bin means from
+ * u_x < 0 to u_x >= 0, interpolated linearly between the bin centres (the
+ * last sign change of the wall layer's u_x: upstream of it the wall
+ * sees backflow, secondary corner eddies included). 0 if the layer has no
+ * backflow; nbin w if it still flows back in the last bin with samples. */
+static inline double sph_clot_wallflow_reattach(const sph_clot_wallflow *f)
+{
+    double xr = 0, prev = 0, xp = 0;
+    int b, have = 0;
+    for (b = 0; b < f->nbin; b++) {
+        double m, xc;
+        if (!f->cnt[b]) continue;
+        m = f->sum[b] / f->cnt[b];
+        xc = (b + 0.5) * f->w;
+        if (have && prev < 0 && m >= 0) xr = xp + (xc - xp) * (-prev) / (m - prev);
+        prev = m; xp = xc; have = 1;
+    }
+    if (have && prev < 0) xr = f->nbin * f->w;
+    return xr;
 }
 
 #endif /* SPH_CLOT_H */

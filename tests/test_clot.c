@@ -132,6 +132,14 @@ static void test_2d(void)
     CHECK_EQ_INT(cm.exposed, N + M - 1);
     loss = (N + M) * dx - cm.area; /* the one convex corner (N dx, M dx) */
     CHECK(loss > 0 && loss < (4 - 2 * sqrt(2.0)) * h);
+    /* without the mirrors (printed: the correction B^-1 makes up for the
+     * missing support next to the walls, 16.63 dx against 16.45) */
+    {
+        sph_clot_metrics c0;
+        CHECK_EQ_INT(sph_clot_measure(&cd, n, 0, (const double (*)[3])X, NULL, SOLID, &net, NULL,
+                                      NULL, &c0, &err), SPH_OK);
+        printf("  without mirrors: area %.4f dx (with %.4f)\n", c0.area / dx, cm.area / dx);
+    }
     /* the same with the neighbour lists (CSR within 2h over fluid + mirrors) */
     {
         static int64_t st[CAP + 1];
@@ -323,6 +331,56 @@ static void test_trigger(void)
     }
 }
 
+/* The wall layer's reattachment: particles of a 3D lattice in a pipe of
+ * radius R2 with u_x = (x - xr) past a corner eddy (u_x = xs - x > 0 for
+ * x < xs), the layers deeper than the band flowing forward at speed 1:
+ * the last sign change is xr (linear in x: exact between the bin
+ * centres); 2D the same along the wall y = 0; none: 0; all back: the end. */
+static void test_wallflow(void)
+{
+    const double dx = 1.0, R2 = 6.0, xs = 2.2, xr = 13.3;
+    static double u[CAP][3];
+    sph_clot_desc cd;
+    sph_clot_wallflow f;
+    int dim, i, j, k;
+    for (dim = 2; dim <= 3; dim++) {
+        double got, none, all;
+        n = 0;
+        for (i = 0; i < 30; i++)
+            for (j = -6; j < 6; j++)
+                for (k = dim == 2 ? 0 : -6; k < (dim == 2 ? 1 : 6); k++) {
+                    double x = (i + 0.5) * dx, y = (j + 0.5) * dx + (dim == 2 ? 6 : 0);
+                    double z = dim == 2 ? 0 : (k + 0.5) * dx, r = sqrt(y * y + z * z);
+                    double dw = dim == 2 ? y : R2 - r;
+                    if (dim == 3 && r >= R2) continue;
+                    u[n][0] = dw < dx ? (x < xs ? xs - x : x - xr) : 1.0;
+                    u[n][1] = u[n][2] = 0;
+                    add(x, y, z, 0, 0);
+                }
+        memset(&cd, 0, sizeof cd);
+        cd.dom.dim = dim; cd.dx = dx; cd.wall = dim == 2 ? 0 : R2;
+        CHECK_EQ_INT(sph_clot_wallflow_init(&f, 0, dx, 30, dx), SPH_OK);
+        sph_clot_wallflow_add(&f, &cd, n, (const double (*)[3])X, (const double (*)[3])u);
+        sph_clot_wallflow_add(&f, &cd, n, (const double (*)[3])X, (const double (*)[3])u);
+        got = sph_clot_wallflow_reattach(&f);
+        for (i = 0; i < n; i++) u[i][0] = fabs(u[i][0]);
+        sph_clot_wallflow_reset(&f);
+        sph_clot_wallflow_add(&f, &cd, n, (const double (*)[3])X, (const double (*)[3])u);
+        none = sph_clot_wallflow_reattach(&f);
+        for (i = 0; i < n; i++) u[i][0] = -u[i][0];
+        sph_clot_wallflow_reset(&f);
+        sph_clot_wallflow_add(&f, &cd, n, (const double (*)[3])X, (const double (*)[3])u);
+        all = sph_clot_wallflow_reattach(&f);
+        printf("  wall layer %dD: reattachment %.6f (exact %.6f), no backflow %g, all back %g\n", dim,
+               got, xr, none, all);
+        CHECK_NEAR(got, xr, 1e-12);
+        CHECK_NEAR(none, 0, 0);
+        CHECK_NEAR(all, 30 * dx, 1e-12);
+        sph_clot_wallflow_free(&f);
+    }
+    CHECK_EQ_INT(sph_clot_wallflow_init(&f, 0, 0, 30, dx), SPH_ERR_ARG);
+}
+
 int main(void)
 {
     test_2d();
@@ -331,5 +389,6 @@ int main(void)
     test_flat(1.3, 0.1);
     test_3d();
     test_trigger();
+    test_wallflow();
     return CHECK_DONE();
 }
