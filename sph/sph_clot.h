@@ -112,10 +112,13 @@
  *
  * Conventions: SI units; positions rows of double[3] (2D: z = 0), real
  * particles 0 .. n-1 then mirrors n .. n+nm-1 (msrc[k] the source of
- * mirror n + k, as sph_isph's msrc[n + k]); neighbour lists CSR over
+ * mirror n + k, as sph_isph's s.msrc); neighbour lists CSR over
  * n + nm rows as sph_cells.h builds them (radius 2h; rows of mirrors are
  * not read), or NULL: brute force, O((n + nm) n), for tests and small
- * clouds. Bonds and anchors are read from the network (sph_springs.h):
+ * clouds. In a thrombus run (sph_thrombus.h) after sph_isph_begin, whose
+ * lists cover fluid and mirrors: sph_clot_measure(&cd, s.n, s.nm,
+ * (const double (*)[3])s.x, s.msrc, th.solid, &th.net, s.cells.nb_start,
+ * s.cells.nb, &cm, &err). Bonds and anchors are read from the network (sph_springs.h):
  * bond[b].i, .j and anchor[a].i, particle indices < n. Errors: SPH_ERR_ARG
  * (bad desc, NULL array, index out of range), SPH_ERR_NOMEM; the reason in
  * *err.
