@@ -8,7 +8,9 @@
  * change from backflow to forward flow of the first particle layer's u_x
  * (y < dx) past the step in bins of dx (sph_clot_wallflow), averaged over
  * the last quarter of the run; the quarter before is printed too (their
- * difference: how steady it is). Mass balance: the volume flux through
+ * difference: how steady it is), and the same from the second layer
+ * (dx <= y < 2 dx; with the first, how far the layer's height moves it).
+ * Mass balance: the volume flux through
  * three slabs (mid inlet channel, 2 H past the step, H before the outlet)
  * over the last quarter, against U S; particles inserted and removed then.
  * Compared with Erturk (2008) Comput. Fluids 37:633, x_r / S = 2.922
@@ -35,7 +37,7 @@ int main(int argc, char **argv)
     double tend = bench_arg_d(argc, argv, "t", 20) * H / U, l2 = bench_arg_d(argc, argv, "l2", 10) * H;
     double alpha = bench_arg_d(argc, argv, "alpha", 0.05);
     double dx = H / ny, S = 0.5 * H, l1 = H, ub = 0.5 * U, (*x)[3] = NULL, q[3] = {0, 0, 0};
-    double t0 = bench_now(), c0 = (double)clock() / CLOCKS_PER_SEC, xr, xr_prev, wall, cpu;
+    double t0 = bench_now(), c0 = (double)clock() / CLOCKS_PER_SEC, xr, xr_prev, xr2, wall, cpu;
     double xs[3] = {0.5 * l1, l1 + 2 * H, l1 + l2 - H}, ref = re == 100 ? 2.922 : re == 400 ? 8.237 : 0;
     long nq = 0, ins0 = 0, out0 = 0;
     int n, i, k, st = SPH_OK, nb = (int)(l2 / dx + 0.5);
@@ -44,7 +46,7 @@ int main(int argc, char **argv)
     sph_isph_desc d;
     sph_isph s;
     sph_clot_desc cd;
-    sph_clot_wallflow fa, fb; /* the last quarter but one, the last */
+    sph_clot_wallflow fa, fb, f2; /* the last quarter but one, the last; two layers */
     char cas[64];
     if (sph_mesh2d_build_step(l1, l2, S, H, dx, &w) != SPH_OK) return 1;
     memset(&fd, 0, sizeof fd);
@@ -63,7 +65,8 @@ int main(int argc, char **argv)
     memset(&cd, 0, sizeof cd);
     cd.dom.dim = 2; cd.dx = dx; cd.x_step = l1; cd.wall = 0;
     if (sph_clot_wallflow_init(&fa, l1, dx, nb, dx) != SPH_OK ||
-        sph_clot_wallflow_init(&fb, l1, dx, nb, dx) != SPH_OK) return 1;
+        sph_clot_wallflow_init(&fb, l1, dx, nb, dx) != SPH_OK ||
+        sph_clot_wallflow_init(&f2, l1, dx, nb, 2 * dx) != SPH_OK) return 1;
     while (s.t < tend - 1e-12 && st == SPH_OK) {
         st = sph_isph_begin(&s);
         if (st == SPH_OK) st = sph_isph_finish(&s);
@@ -73,6 +76,7 @@ int main(int argc, char **argv)
         if (s.t >= 0.75 * tend) {
             if (!nq) { ins0 = s.op.inserted; out0 = s.op.removed_out; }
             sph_clot_wallflow_add(&fb, &cd, s.n, (const double (*)[3])s.x, (const double (*)[3])s.u);
+            sph_clot_wallflow_add(&f2, &cd, s.n, (const double (*)[3])s.x, (const double (*)[3])s.u);
             for (i = 0; i < s.n; i++)
                 for (k = 0; k < 3; k++)
                     if (fabs(s.x[i][0] - xs[k]) < 0.5 * dx) q[k] += s.u[i][0] * s.V[i] / dx;
@@ -84,10 +88,16 @@ int main(int argc, char **argv)
     cpu = (double)clock() / CLOCKS_PER_SEC - c0;
     xr = sph_clot_wallflow_reattach(&fb) / S;
     xr_prev = sph_clot_wallflow_reattach(&fa) / S;
+    for (i = 0; i < nb; i++) { /* the second layer alone: dx <= y < 2 dx */
+        f2.sum[i] -= fb.sum[i];
+        f2.cnt[i] -= fb.cnt[i];
+    }
+    xr2 = sph_clot_wallflow_reattach(&f2) / S;
     printf("step2d ny %d Re %g h/dx %g: %d particles, %ld steps to %.1f H/U; x_r/S %.4f (quarter "
-           "before %.4f; Erturk %.3f); flux/(U S) inlet %.4f step+2H %.4f outlet-H %.4f; in %ld "
-           "out %ld; wall %.1f s, cpu %.1f s; status %d\n", ny, re, h_dx, n, s.step, s.t * U / H, xr,
-           xr_prev, ref, nq ? q[0] / nq / (U * S) : 0, nq ? q[1] / nq / (U * S) : 0,
+           "before %.4f; second layer %.4f; Erturk %.3f); flux/(U S) inlet %.4f step+2H %.4f "
+           "outlet-H %.4f; in %ld out %ld; wall %.1f s, cpu %.1f s; status %d\n", ny, re, h_dx, n,
+           s.step, s.t * U / H, xr,
+           xr_prev, xr2, ref, nq ? q[0] / nq / (U * S) : 0, nq ? q[1] / nq / (U * S) : 0,
            nq ? q[2] / nq / (U * S) : 0, s.op.inserted - ins0, s.op.removed_out - out0, wall, cpu,
            st);
     snprintf(cas, sizeof cas, "ny=%d Re=%g h/dx=%g t=%g", ny, re, h_dx, tend * U / H);
@@ -98,6 +108,7 @@ int main(int argc, char **argv)
               "1/s", 0);
     sph_clot_wallflow_free(&fa);
     sph_clot_wallflow_free(&fb);
+    sph_clot_wallflow_free(&f2);
     free(x);
     sph_isph_free(&s);
     sph_mesh2d_free(&w);
