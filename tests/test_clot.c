@@ -27,7 +27,11 @@
  *     triangles are exactly those the builder tagged STEP, their area that
  *     of the annulus between the inscribed polygons, within 1 % of
  *     pi (R2^2 - R1^2); the inlet disc at x = 0 (not adherence) is never
- *     selected; 2D: the step's segments sum to the step height.
+ *     selected; 2D: the step's segments sum to the step height;
+ *   - the wall layer's reattachment (sph_clot_wallflow) on a constructed
+ *     u_x with a corner eddy, 2D and 3D: exact, and 0 / the end without
+ *     backflow / with backflow everywhere.
+ * About 1.5 s.
  */
 #include "sph/sph_clot.h"
 #include "sph/sph_mesh_build.h"
