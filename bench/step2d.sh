@@ -1,8 +1,8 @@
 #!/bin/sh
 # The planar step's reattachment against wall time (doc/step2d.md): runs
 # bench_step2d over Re 100 and 400, ny 10, 16, 20 (S = 5, 8, 10 dx) and
-# h/dx 1.3 and 1.5 (Re 400 at ny 20 skipped: about an hour on this
-# machine), one thread each, and writes out/bench/step2d.csv with
+# h/dx 1.3 and 1.5 (about 1.2 h of CPU in all; Re 400 at ny 20 about
+# 12 min each), one thread each, and writes out/bench/step2d.csv with
 # case,method,resolution,error_percent,wall_s (the speed_accuracy.csv
 # columns; error = |x_r / ref - 1|) then Re,xr_S,xr_prev_S,xr2_S (the
 # second layer's),ref_S,cpu_s. Re 100: 40 H/U, outlet 10 H; Re 400: 80 H/U,
@@ -16,7 +16,6 @@ echo "case,method,resolution,error_percent,wall_s,Re,xr_S,xr_prev_S,xr2_S,ref_S,
 export OMP_NUM_THREADS=1
 for re in 100 400; do
   for ny in 10 16 20; do
-    [ $re = 400 ] && [ $ny = 20 ] && continue
     for h in 1.3 1.5; do
       if [ $re = 100 ]; then t=40; l2=10; else t=80; l2=12; fi
       line=$(nice $b ny=$ny re=$re h_dx=$h t=$t l2=$l2 | grep '^step2d ')
