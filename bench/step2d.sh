@@ -1,7 +1,7 @@
 #!/bin/sh
 # The planar step's reattachment against wall time (doc/step2d.md): runs
 # bench_step2d over Re 100 and 400, ny 10, 16, 20 (S = 5, 8, 10 dx) and
-# h/dx 1.3 and 1.5 (about 1.2 h of CPU in all; Re 400 at ny 20 about
+# h/dx 1.3 and 1.5 (about 55 min of CPU in all; Re 400 at ny 20 about
 # 12 min each), one thread each, and writes out/bench/step2d.csv with
 # case,method,resolution,error_percent,wall_s (the speed_accuracy.csv
 # columns; error = |x_r / ref - 1|) then Re,xr_S,xr_prev_S,xr2_S (the
