@@ -1,8 +1,9 @@
 # Driven box centre-line profiles against Ghia, Ghia & Shin (1982):
-# gnuplot bench/driven_box.gp (reads doc/driven_box_profiles.csv, writes doc/driven_box.png)
+# gnuplot bench/driven_box.gp (reads doc/driven_box_profiles.csv, writes out/bench/driven_box.png;
+# doc/driven_box.png is its copy for README)
 set datafile separator ","
 set terminal pngcairo size 1100,480 font ",10"
-set output "doc/driven_box.png"
+set output "out/bench/driven_box.png"
 set multiplot layout 1,2
 f = "doc/driven_box_profiles.csv"
 sel(re,nx,h,c,p) = (strcol(1) eq re && strcol(2) eq nx && strcol(3) eq h && strcol(5) eq c && strcol(7) eq p)
