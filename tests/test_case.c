@@ -138,11 +138,14 @@ static const bad_line BAD[] = {
     /* sph_run.h's restart rows */
     {"taylor_green", "checkpoint=-1", "checkpoint"}, {"injury_pipe", "t_stop=-0.1", "t_stop"},
     {"poiseuille", "checkpoint=abc", "checkpoint"}, {"pipe_tracer", "restart=a restart=b", "restart"},
+    {"bfs", "inflow=foo", "inflow"}, {"bfs", "dx=5e-3", "dx"}, {"bfs", "dim=4", "dim"},
+    {"bfs", "dim=2 dx=1e-3", "dx"}, /* 2.5 across the 2D step: the PPE diverged at step 3 */
+    {"bfs", "ramp=-1", "ramp"}, {"bfs", "dx=1e-4 max_n=1e5", "dx"},
 };
 
 static void examples_args(void)
 {
-    const char *ex[] = {"poiseuille", "taylor_green", "pipe_tracer", "injury_pipe"};
+    const char *ex[] = {"poiseuille", "taylor_green", "pipe_tracer", "injury_pipe", "bfs"};
     char cmd[512], want[96], out[16384];
     int k, rc;
     for (k = 0; k < (int)(sizeof BAD / sizeof BAD[0]); k++) {
@@ -164,14 +167,17 @@ static void examples_args(void)
     rc = system("out/bin/injury_pipe model=viscous dx=1e-5 >" DIR "/o.txt 2>" DIR "/e.txt");
     slurp(DIR "/e.txt", out, sizeof out);
     CHECK(strstr(out, "injury_pipe: dx") != NULL && strstr(out, "model") == NULL);
-    for (k = 0; k < 4; k++) {
+    for (k = 0; k < 5; k++) {
         snprintf(cmd, sizeof cmd, "out/bin/%s --help >" DIR "/o.txt 2>" DIR "/e.txt", ex[k]);
         rc = system(cmd);
         CHECK(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
         slurp(DIR "/o.txt", out, sizeof out);
         CHECK(strstr(out, "usage: ") && strstr(out, "default") && strstr(out, "range") && strstr(out, "out "));
     }
-    slurp(DIR "/o.txt", out, sizeof out); /* injury_pipe's help */
+    slurp(DIR "/o.txt", out, sizeof out); /* bfs's help */
+    CHECK(strstr(out, "parabolic|flat") != NULL);
+    rc = system("out/bin/injury_pipe --help >" DIR "/o.txt 2>" DIR "/e.txt");
+    slurp(DIR "/o.txt", out, sizeof out);
     CHECK(strstr(out, "thrombus|viscous|aggregation|none") != NULL);
 }
 
@@ -421,6 +427,24 @@ static void times(void)
 }
 
 /* A real run: Poiseuille with t_end=1e-4 ends at 1e-4. */
+/* The planar step, a few steps: exit 0, the summary line, the outputs' rows. */
+static void bfs_run(void)
+{
+    static char buf[1 << 16];
+    long n;
+    int rc = system("OMP_NUM_THREADS=1 out/bin/bfs dim=2 dx=5e-4 t_end=0.01 frames=1 out=" DIR "/bfs >" DIR
+                    "/bfs.txt 2>" DIR "/bfs.err");
+    CHECK(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
+    slurp(DIR "/bfs.txt", buf, sizeof buf);
+    CHECK(strstr(buf, "bfs: dim 2 dx 0.5 mm parabolic t 0.01 s: reattachment ") != NULL);
+    CHECK(strstr(buf, "(thesis 17 mm = 6.8 d)") != NULL && strstr(buf, ", ok)") != NULL);
+    n = slurp(DIR "/bfs/history.csv", buf, sizeof buf);
+    CHECK(n > 0 && !strncmp(buf, "t,reattach_m,", 13) && strstr(buf, "\n0,") != NULL);
+    n = slurp(DIR "/bfs/probes.csv", buf, sizeof buf); /* t = 0 and 0.01: five points each */
+    CHECK(n > 0 && strstr(buf, "\n0.01,E,") != NULL && !strstr(buf, "nan"));
+    CHECK(exists(DIR "/bfs/bfs.pvd") && !exists(DIR "/bfs/walls.vtu")); /* 2D walls: no walls.vtu */
+}
+
 static void poiseuille_run(void)
 {
     static char buf[1 << 16];
@@ -792,6 +816,7 @@ int main(void)
     csv_kill();
     examples_args();
     poiseuille_run();
+    bfs_run();
     run_loop();
     run_failures();
     restart_runs();
