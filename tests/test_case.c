@@ -437,7 +437,7 @@ static void bfs_run(void)
     CHECK(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
     slurp(DIR "/bfs.txt", buf, sizeof buf);
     CHECK(strstr(buf, "bfs: dim 2 dx 0.5 mm parabolic t 0.01 s: reattachment ") != NULL);
-    CHECK(strstr(buf, "(thesis 17 mm = 6.8 d)") != NULL && strstr(buf, ", ok)") != NULL);
+    CHECK(strstr(buf, "(thesis 17 mm = 6.8 d)") != NULL && strstr(buf, "s (ok)") != NULL);
     n = slurp(DIR "/bfs/history.csv", buf, sizeof buf);
     CHECK(n > 0 && !strncmp(buf, "t,reattach_m,", 13) && strstr(buf, "\n0,") != NULL);
     n = slurp(DIR "/bfs/probes.csv", buf, sizeof buf); /* t = 0 and 0.01: five points each */
