@@ -10,8 +10,9 @@
  * recirculating volume: u_x < 0 past the step [m^3, 2D m^2]; volume flux mid inlet pipe and 5 dx before
  * the outlet [m^3/s, 2D m^2/s]), probes.csv (thesis's 5 points A-E at x = l + d/2 + k d in the symmetry
  * plane z = 0, at mid step height r = R1 + d/2; Shepard means) and the summary line (thesis: 17 mm, 6.8 d).
- * Measured (2 threads): dim=3 dx=1e-3 about 19,000 particles; steady state needs seconds simulated, so
- * the default t_end is short (README, "Backward-facing step", gives the ladder as far as it was run). */
+ * Measured (a 1-thread run beside it): dim=3 dx=1e-3 16,800 particles, t_end 0.3 s in 472 s on 2 threads,
+ * not steady (reattachment 18.5 mm and growing; outflow 1.3 x inflow: it drains); dim=2 dx=5e-4 3,400
+ * particles, 1 s in 410 s on 1 thread, reattachment 13 - 16 mm over 0.3 - 1 s. README, examples list. */
 #include "sph/sph_run.h"
 #include "sph/sph_mesh_build.h"
 #include "sph/sph_mesh_fill.h"
@@ -113,6 +114,7 @@ int main(int argc, char **argv)
     return sph_run_end(&r, "dim %d dx %.3g mm %s t %.3g s: reattachment %.2f mm = %.2f d (thesis 17 mm = "
                        "6.8 d), recirculating volume %.4g, flux out / in %.4f, Re %.0f, particles %d -> %d, "
                        "%ld steps, CG mean %.0f, wall time %.0f s", dim, dx * 1e3,
-                       inflow ? "flat" : "parabolic", s.t, xr * 1e3, xr / S, vrec, fl[0] != 0 ? fl[1] / fl[0] : 0.0,
-                       u_mean * D1 / d.nu, n0, s.n, s.step, s.step ? (double)r.cg_sum / s.step : 0.0, sph_run_wall(&r));
+                       inflow ? "flat" : "parabolic", s.t, xr * 1e3, xr / S, vrec,
+                       fl[0] != 0 ? fl[1] / fl[0] : 0.0, u_mean * D1 / d.nu, n0, s.n, s.step,
+                       s.step ? (double)r.cg_sum / s.step : 0.0, sph_run_wall(&r));
 }
