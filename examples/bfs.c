@@ -10,9 +10,9 @@
  * recirculating volume: u_x < 0 past the step [m^3, 2D m^2]; volume flux mid inlet pipe and 5 dx before
  * the outlet [m^3/s, 2D m^2/s]), probes.csv (thesis's 5 points A-E at x = l + d/2 + k d in the symmetry
  * plane z = 0, at mid step height r = R1 + d/2; Shepard means) and the summary line (thesis: 17 mm, 6.8 d).
- * Measured, 2 threads: dim=3 dx=1e-3 16,800 particles, 0.3 s in 472 s (a 1-thread run beside it), not steady
- * (reattachment 18.5 mm, growing; it drains: outflow 1.3 x inflow); dx=7.5e-4 39,948, 0.1 s in 204 s
- * (1.11 x); dim=2 dx=5e-4 3,400, 1 s in 410 s (1 thread), reattachment 13 - 16 mm over 0.3 - 1 s. README. */
+ * Measured, 2 threads: dim=3 dx=1e-3 16,800 particles, 0.3 s in 187 s, not steady (reattachment 18.5 mm,
+ * growing; it drains: outflow 1.3 x inflow; inflow=flat 2.1 x); dx=7.5e-4 39,948, 0.1 s in 204 s (1.11 x);
+ * dim=2 dx=5e-4 3,400, 1 s in 410 s (1 thread, loaded), reattachment 13 - 16 mm over 0.3 - 1 s. README. */
 #include "sph/sph_run.h"
 #include "sph/sph_mesh_build.h"
 #include "sph/sph_mesh_fill.h"
