@@ -539,9 +539,11 @@ static inline double sph__ppe_dot(const double *a, const double *b, int n)
  * (|w.Av - v.Aw| / sum |w_i (Av)_i| measured 1e-3 - 1e-2 in a pipe
  * expansion at 5 - 8 particles across: tests/test_ppe_walls.c) and CG
  * stalls or diverges there. Serial dot products: the same bits on any
- * thread count. Returns SPH_OK when the true residual is within tol2,
- * with *it advanced by the iterations and *rr the true |r|^2. */
-static inline int sph__ppe_bicgstab(sph_ppe *s, double *psi, double tol2, int *it, double *rr)
+ * thread count. Starts from psi, or from zero when psi's |r|^2 exceeds
+ * rr_max. Returns SPH_OK when the true residual is within tol2, with *it
+ * advanced by the iterations and *rr the true |r|^2. */
+static inline int sph__ppe_bicgstab(sph_ppe *s, double *psi, double rr_max, double tol2, int *it,
+                                    double *rr)
 {
     int i, nf = s->n_fluid, na = nf + s->n_mirror, it0 = *it;
     double rho = 1.0, alpha = 1.0, omega = 1.0, *r0, *pp, *ph, *v, *sv, *sh, *t;
@@ -552,6 +554,10 @@ static inline int sph__ppe_bicgstab(sph_ppe *s, double *psi, double tol2, int *i
     }
     r0 = s->bw; pp = r0 + na; ph = pp + na; v = ph + na; sv = v + na; sh = sv + na; t = sh + na;
     *rr = sph__ppe_residual(s, psi); /* s->r = f - A psi */
+    if (!(*rr <= rr_max)) { /* psi worse than rr_max allows: start from zero */
+        for (i = 0; i < nf; i++) psi[i] = 0.0;
+        *rr = sph__ppe_residual(s, psi);
+    }
     for (i = 0; i < nf; i++) { r0[i] = s->r[i]; pp[i] = v[i] = 0.0; }
     while (*rr > tol2 && *it - it0 < s->max_iter) {
         double rho_new = sph__ppe_dot(r0, s->r, nf), beta, rv, tt, ss;
@@ -697,10 +703,7 @@ finish:
     if (status == SPH_ERR_NOCONV && s->fallback && !s->project && fn > 0) {
         /* from CG's last iterate, or from zero where CG made it worse than
          * its start (a diverging CG) */
-        double now = sph__ppe_residual(s, psi);
-        if (!(now <= res->residual0 * res->residual0 * fn2))
-            for (i = 0; i < nf; i++) psi[i] = 0.0;
-        status = sph__ppe_bicgstab(s, psi, tol2, &it, &true_rr);
+        status = sph__ppe_bicgstab(s, psi, rr0, tol2, &it, &true_rr);
         res->fallback = 1;
         if (status == SPH_ERR_NOMEM) {
             sph_error_set(&s->err, status, -1, "ppe solve: out of memory for BiCGStab");
