@@ -323,34 +323,11 @@ static int same_isph(const sph_isph *a, const sph_isph *b)
     return ok;
 }
 
-/* Copies a checkpoint record by record, leaving out `drop` or writing
- * `shorten` one element short. */
-static int copy_ckpt(const char *from, const char *to, const char *drop, const char *shorten)
-{
-    sph_ckpt_reader r;
-    sph_ckpt_writer w;
-    int k, st = sph_ckpt_open_read(&r, from);
-    if (st != SPH_OK) return st;
-    st = sph_ckpt_open_write(&w, to);
-    for (k = 0; st == SPH_OK && k < r.nrec; k++) {
-        const sph_ckpt_rec *rc = &r.rec[k];
-        void *buf = malloc((size_t)(rc->count * rc->elem) + 1);
-        size_t cnt = (size_t)rc->count;
-        if (drop && !strcmp(rc->name, drop)) { free(buf); continue; }
-        if (shorten && !strcmp(rc->name, shorten) && cnt) cnt--;
-        st = sph_ckpt_read(&r, rc, buf);
-        if (st == SPH_OK) st = sph_ckpt_put(&w, rc->name, rc->type, rc->elem, cnt, buf);
-        free(buf);
-    }
-    if (w.f) st = sph_ckpt_close_write(&w, st == SPH_OK);
-    sph_ckpt_close_read(&r);
-    return st;
-}
-
-/* Copies a checkpoint with one record's values changed (a valid file, its
- * checksum recomputed): MUT_HUGE sets every element to 10^6 (i32, i64)
- * or appends one (f64), MUT_THREE sets them to 3, MUT_TEXT writes "foo". */
-enum { MUT_HUGE, MUT_THREE, MUT_TEXT };
+/* Copies a checkpoint with one record changed (a valid file, its checksum
+ * recomputed): MUT_HUGE sets every element to 10^6 (i32, i64) or appends
+ * one (f64), MUT_THREE sets them to 3, MUT_TEXT writes "foo", MUT_DROP
+ * leaves the record out, MUT_SHORT drops its last element. */
+enum { MUT_HUGE, MUT_THREE, MUT_TEXT, MUT_DROP, MUT_SHORT };
 static int copy_mut(const char *from, const char *to, const char *name, int how)
 {
     sph_ckpt_reader r;
@@ -362,8 +339,11 @@ static int copy_mut(const char *from, const char *to, const char *name, int how)
         const sph_ckpt_rec *rc = &r.rec[k];
         unsigned char *buf = (unsigned char *)malloc((size_t)((rc->count + 4) * rc->elem));
         size_t cnt = (size_t)rc->count, i;
+        int hit = !strcmp(rc->name, name);
+        if (hit && how == MUT_DROP) { free(buf); continue; }
         st = sph_ckpt_read(&r, rc, buf);
-        if (!strcmp(rc->name, name)) {
+        if (hit && how == MUT_SHORT) { if (cnt) cnt--; }
+        else if (hit) {
             if (how == MUT_TEXT) { memcpy(buf, "foo", 4); cnt = 4; }
             else if (rc->type == SPH_CKPT_F64) { memcpy(buf + cnt * 8, buf, 8); cnt++; }
             for (i = 0; how != MUT_TEXT && i < cnt; i++) {
@@ -473,14 +453,14 @@ static void solver(void)
     x0 = (double (*)[3])malloc((size_t)C.s.n * sizeof *x0);
     memcpy(x0, C.s.x, (size_t)C.s.n * sizeof *x0);
     snprintf(q, sizeof q, "%s.bad", p);
-    CHECK_EQ_INT(copy_ckpt(p, q, "isph.psi", NULL), SPH_OK);
+    CHECK_EQ_INT(copy_mut(p, q, "isph.psi", MUT_DROP), SPH_OK);
     CHECK_EQ_INT(sph_restart_load_isph(q, &C.s, &err), SPH_ERR_PARSE);
     printf("  (expected) %s\n", err.msg);
     CHECK(strstr(err.msg, "isph.psi") != NULL);
-    CHECK_EQ_INT(copy_ckpt(p, q, NULL, "isph.lap_old"), SPH_OK);
+    CHECK_EQ_INT(copy_mut(p, q, "isph.lap_old", MUT_SHORT), SPH_OK);
     CHECK_EQ_INT(sph_restart_load_isph(q, &C.s, &err), SPH_ERR_PARSE);
     printf("  (expected) %s\n", err.msg);
-    CHECK_EQ_INT(copy_ckpt(p, q, NULL, "open.phase"), SPH_OK);
+    CHECK_EQ_INT(copy_mut(p, q, "open.phase", MUT_SHORT), SPH_OK);
     CHECK(sph_restart_load_isph(q, &C.s, &err) != SPH_OK);
     printf("  (expected) %s\n", err.msg);
     CHECK(C.s.step == 0 && C.s.t == 0 && !memcmp(x0, C.s.x, (size_t)C.s.n * sizeof *x0));
