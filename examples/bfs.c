@@ -61,6 +61,7 @@ int main(int argc, char **argv)
         SPH_CASE_REAL("ssr", &sp.amp_ssr_max, 10, 0, 1e6, 0, "Phi where SSR below this [1/s]"),
         SPH_CASE_REAL("amp_dist", &td.amp_dist, 0, 0, 1, SPH_CASE_AUTO,
                       "Phi only this near the step face [m] (0: 2h; 1: everywhere)"),
+        SPH_CASE_INT("front", &td.amp_front, 0, 0, 1, "1: Phi also within 2h of the clot (its surface)"),
         SPH_CASE_REAL("k_in", &sp.k_in, 2 * kc, 0, 1e4, 0, "thrombin inactivation [1/s] (2 k_crit; 0: none)"),
     };
     if (sph_case_args(&cs, "bfs", argc, argv, P, sizeof P / sizeof P[0])) return cs.status;
@@ -74,7 +75,7 @@ int main(int argc, char **argv)
                   : (0.5 * D1 * l1 + 0.5 * D2 * l2) / (dx * dx);
     if (sph_case_check_size(&cs, c3, r.max_n, "dx, dim", "max_n")) return cs.status;
     r.frames = (int)(r.t_end / frame_dt + 0.5); /* the frame clock's interval t_end / frames */
-    r.branch = "cbp|E|phi|ssr|amp_dist|k_in", r.branch_t = td.t_species; /* sweeps from before t_species */
+    r.branch = "cbp|E|phi|ssr|amp_dist|front|k_in", r.branch_t = td.t_species; /* sweeps from before t_species */
     if (sph_run_start(&r, &cs, "history.csv|probes.csv")) return cs.status;
     sph_case_phase(&cs, "geometry and fill");
     if (dim == 3) {

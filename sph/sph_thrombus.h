@@ -204,6 +204,11 @@ typedef struct sph_thrombus_desc {
                              species parameters acts only within this
                              distance of the injured wall (at most 2h, the
                              mirrors' reach); 0: wherever its rule says */
+    int amp_front;        /* 1: with amp_dist > 0, the amplification also
+                             acts within 2h of any solid particle (the
+                             clot's surface, where its platelets make
+                             thrombin), so the amplified region moves with
+                             the clot; 0: the injury's neighbourhood only */
     double t_species;     /* [s] stages (Stages above): species transported
                              from this time on (0: from the start) */
     double t_clot;        /* [s] trigger, amplification and the switch to
@@ -414,6 +419,18 @@ static inline int sph__thrombus_species(sph_thrombus *th)
                 if (region != th->d.injured_region) continue;
                 for (a = 0; a < 3; a++) r2 += (s->x[j][a] - s->x[n + k][a]) * (s->x[j][a] - s->x[n + k][a]);
                 if (r2 < r2max) th->cbp[j] = 1;
+            }
+            if (th->d.amp_front) { /* the clot's surface: a solid and its fluid neighbours */
+                const int64_t *fs;
+                const int *fl;
+                int64_t q;
+                sph_isph_neighbours(s, &fs, &fl);
+                for (i = 0; i < n; i++) {
+                    if (!th->solid[i]) continue;
+                    th->cbp[i] = 1;
+                    for (q = fs[i]; q < fs[i + 1]; q++)
+                        if (fl[q] < n) th->cbp[fl[q]] = 1;
+                }
             }
             for (i = 0, amax = 1; i < n; i++) {
                 if (th->cbp[i] == 0) th->amp[i] = 1.0;

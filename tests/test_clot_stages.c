@@ -30,7 +30,8 @@
  *     injured wall rises above 100 times the bulk's (the estimate: the
  *     mirrors' flux 2 D_th C_w / dx^2 over the 4 ms against the bulk's
  *     S_th t, about 360), solids appear, and all of them lie within 2h of
- *     that wall.
+ *     that wall;
+ *   - where Phi acts (amp_dist, amp_front) against brute-force distances.
  * About 1 s.
  */
 #include "sph/sph_thrombus.h"
@@ -194,10 +195,72 @@ static void test_stages(void)
     sph_mesh2d_free(&w);
 }
 
+/* Where Phi acts (desc.amp_dist, desc.amp_front) in the same channel at
+ * rest (SSR 0 everywhere, so the shear rule alone would amplify all): with
+ * amp_dist = 2 dx only the particles nearer the injured bottom wall than
+ * 2 dx; with amp_front also those within 2h of a solid particle (a block
+ * marked by hand in the channel's upper half), by brute-force distances.
+ * Without amp_dist the whole channel. */
+static void test_amp_region(void)
+{
+    const double H = 1e-3, dx = H / NY;
+    int mode;
+    for (mode = 0; mode < 3; mode++) { /* 0: everywhere, 1: near the injury, 2: and the clot's surface */
+        sph_mesh2d w;
+        sph_isph_desc d = {0};
+        sph_isph s;
+        sph_thrombus_desc td = {0};
+        sph_thrombus th;
+        sph_species_params sp;
+        double x0[NX * NY][2], r2, phi = 1e3;
+        int i, j, wrong = 0, namp = 0, want_n = 0;
+        CHECK_EQ_INT(sph_mesh2d_build_channel(NX * dx, H, &w), SPH_OK);
+        w.region[0] = 5;
+        d.dim = 2; d.dx = dx; d.nu = 3.3e-6; d.rho = 1060;
+        d.hi[0] = NX * dx; d.periodic[0] = 1; d.mesh2d = &w;
+        CHECK_EQ_INT(sph_isph_init(&s, &d, NX * NY), SPH_OK);
+        for (i = 0; i < NX * NY; i++) {
+            s.x[i][0] = x0[i][0] = (i % NX + 0.5) * dx;
+            s.x[i][1] = x0[i][1] = (i / NX + 0.5) * dx;
+        }
+        sph_species_params_default(&sp);
+        sp.amp_mode = SPH_SPECIES_AMP_STEP; sp.amp_phi = phi; sp.amp_ssr_max = 10;
+        sp.c_bp_star = 1e30; /* no new solids */
+        td.model = SPH_THROMBUS_SPRINGS; td.sp = &sp; td.injured_region = 5;
+        td.amp_dist = mode ? 2 * dx : 0; td.amp_front = mode == 2;
+        CHECK_EQ_INT(sph_thrombus_init(&th, &td, &s), SPH_OK);
+        for (i = 0; i < NX * NY; i++) /* the block: columns 8-10, rows 6-7 */
+            th.solid[i] = i % NX >= 8 && i % NX <= 10 && i / NX >= 6 && i / NX <= 7;
+        CHECK_EQ_INT(sph_thrombus_step(&th), SPH_OK);
+        for (i = 0; i < NX * NY; i++) {
+            int want = mode == 0 || x0[i][1] < 2 * dx;
+            for (j = 0; j < NX * NY && mode == 2 && !want; j++) {
+                double ddx = fabs(x0[i][0] - x0[j][0]);
+                if (!th.solid[j]) continue;
+                ddx = fmin(ddx, NX * dx - ddx); /* periodic in x */
+                r2 = ddx * ddx + (x0[i][1] - x0[j][1]) * (x0[i][1] - x0[j][1]);
+                want = r2 < 4 * s.h * s.h;
+            }
+            want_n += want;
+            namp += th.amp[i] == phi;
+            wrong += (th.amp[i] == phi) != want || (th.amp[i] != phi && th.amp[i] != 1.0);
+        }
+        printf("amplified region, %s: %d particles at Phi (want %d), %d wrong\n",
+               mode == 0 ? "everywhere" : mode == 1 ? "within 2 dx of the injury" : "and within 2h of the clot",
+               namp, want_n, wrong);
+        CHECK_EQ_INT(wrong, 0);
+        CHECK(mode != 2 || want_n > 2 * NX + 6); /* the front added particles */
+        sph_thrombus_free(&th);
+        sph_isph_free(&s);
+        sph_mesh2d_free(&w);
+    }
+}
+
 int main(void)
 {
     test_stop();
     test_lists();
     test_stages();
+    test_amp_region();
     return CHECK_DONE();
 }
