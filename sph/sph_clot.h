@@ -533,18 +533,26 @@ static inline int sph_clot_measure_now(const sph_clot_desc *desc, int n, const d
 }
 
 /* The step's flow figures of a run (issue 13's history): the volume flux
- * through the slabs |x - xs[k]| < dx/2 (sum u_x V / dx, k = 0, 1: mid inlet
- * pipe and before the outlet) [m^3/s, 2D m^2/s] into flux[2], and the
- * recirculating volume (u_x < 0 past the step face) [m^dim] into *vrec. */
+ * through the slabs |x - xs[k]| < w/2, w = SPH_CLOT_FLUX_SLAB dx (sum u_x V
+ * / w, k = 0, 1: mid inlet pipe and before the outlet) [m^3/s, 2D m^2/s]
+ * into flux[2], and the recirculating volume (u_x < 0 past the step face)
+ * [m^dim] into *vrec. A slab one spacing wide holds one layer of particles
+ * more or less as the disordered layers pass: on the 2D step (10 across
+ * the inlet) it read the imposed inflow as 0.61 - 1.33 of itself from one
+ * row to the next; 8 spacings average that out (tests/test_clot_stages.c). */
+#ifndef SPH_CLOT_FLUX_SLAB
+#define SPH_CLOT_FLUX_SLAB 8
+#endif
 static inline void sph_clot_flow(const sph_clot_desc *desc, int n, const double (*x)[3],
                                  const double (*u)[3], const double *V, const double xs[2],
                                  double flux[2], double *vrec)
 {
+    const double w = SPH_CLOT_FLUX_SLAB * desc->dx;
     int i, k;
     flux[0] = flux[1] = *vrec = 0;
     for (i = 0; i < n; i++) {
         for (k = 0; k < 2; k++)
-            if (fabs(x[i][0] - xs[k]) < 0.5 * desc->dx) flux[k] += u[i][0] * V[i] / desc->dx;
+            if (fabs(x[i][0] - xs[k]) < 0.5 * w) flux[k] += u[i][0] * V[i] / w;
         if (x[i][0] > desc->x_step && u[i][0] < 0) *vrec += V[i];
     }
 }

@@ -31,7 +31,8 @@
  *     mirrors' flux 2 D_th C_w / dx^2 over the 4 ms against the bulk's
  *     S_th t, about 360), solids appear, and all of them lie within 2h of
  *     that wall;
- *   - where Phi acts (amp_dist, amp_front) against brute-force distances.
+ *   - where Phi acts (amp_dist, amp_front) against brute-force distances;
+ *   - the flux slabs' noise on a jittered Poiseuille lattice.
  * About 1 s.
  */
 #include "sph/sph_thrombus.h"
@@ -256,11 +257,65 @@ static void test_amp_region(void)
     }
 }
 
+/* The history's flux slabs (sph_clot_flow) on a plane Poiseuille flow,
+ * u = 6 U y (H - y) / H^2, NY = 10 particles across: on the lattice every
+ * slab reads U H exactly; with each particle jittered by up to 0.3 dx
+ * (uniform, 400 draws and slab positions) the rms error of a one-spacing
+ * slab against that of the SPH_CLOT_FLUX_SLAB one: the independent-jitter
+ * estimate is a ratio of about the slab widths (only the particles near
+ * the two faces matter, their weight 1 / width). */
+static void test_flux(void)
+{
+    enum { FX = 200 };
+    static double x[FX * NY][3], u[FX * NY][3], V[FX * NY];
+    const double H = 1e-3, dx = H / NY, U = 0.1;
+    sph_clot_desc cd = {0};
+    double xs[2], fl[2], vr, e1 = 0, e8 = 0, lat = 0;
+    unsigned long seed = 12345;
+    int i, k, rep;
+    cd.dx = dx; cd.x_step = 1e9;
+    for (rep = 0; rep <= 400; rep++) {
+        double q = 6 * U / (H * H);
+        for (i = 0; i < FX * NY; i++) {
+            double j[2];
+            for (k = 0; k < 2; k++) { /* LCG, uniform in [-0.3, 0.3] dx; none on the lattice draw */
+                seed = seed * 6364136223846793005UL + 1442695040888963407UL;
+                j[k] = rep ? 0.6 * ((double)(seed >> 11) / 9007199254740992.0 - 0.5) * dx : 0;
+            }
+            x[i][0] = (i % FX + 0.5) * dx + j[0]; x[i][1] = (i / FX + 0.5) * dx + j[1]; x[i][2] = 0;
+            u[i][0] = q * x[i][1] * (H - x[i][1]); u[i][1] = u[i][2] = 0; V[i] = dx * dx;
+        }
+        xs[0] = 50 * dx + (rep % 7) * 0.13 * dx; xs[1] = 120 * dx + (rep % 5) * 0.21 * dx;
+        sph_clot_flow(&cd, FX * NY, (const double (*)[3])x, (const double (*)[3])u, V, xs, fl, &vr);
+        if (rep == 0) { /* the lattice: the sum of u V over one column is the midpoint rule's */
+            double mid = 0;
+            for (i = 0; i < NY; i++) mid += q * (i + 0.5) * dx * (H - (i + 0.5) * dx) * dx;
+            lat = fmax(fabs(fl[0] - mid), fabs(fl[1] - mid)) / mid;
+            continue;
+        }
+        for (k = 0; k < 2; k++) e8 += (fl[k] - U * H) * (fl[k] - U * H);
+        { /* one spacing: the same particles */
+            double f1[2] = {0, 0};
+            for (i = 0; i < FX * NY; i++)
+                for (k = 0; k < 2; k++)
+                    if (fabs(x[i][0] - xs[k]) < 0.5 * dx) f1[k] += u[i][0] * V[i] / dx;
+            for (k = 0; k < 2; k++) e1 += (f1[k] - U * H) * (f1[k] - U * H);
+        }
+    }
+    e1 = sqrt(e1 / 800) / (U * H); e8 = sqrt(e8 / 800) / (U * H);
+    printf("flux slabs: lattice exact to %.2g (midpoint rule); jittered 0.3 dx: rms error one spacing %.4f, "
+           "%d spacings %.4f, ratio %.2f\n", lat, e1, SPH_CLOT_FLUX_SLAB, e8, e1 / e8);
+    CHECK(lat < 1e-12);
+    CHECK(e1 / e8 > 0.5 * SPH_CLOT_FLUX_SLAB);
+    CHECK(e8 < 0.05);
+}
+
 int main(void)
 {
     test_stop();
     test_lists();
     test_stages();
     test_amp_region();
+    test_flux();
     return CHECK_DONE();
 }
