@@ -13,9 +13,9 @@
  * Measured runs: doc/bfs3d.md, step2d.md, README. Stages (sph_thrombus.h): flow from 0; species from
  * t_species (Table 2, th = fi = bp = 0, ap 5 % of rp; the inlet the same; thrombin inactivation k_in,
  * beyond Table 2); thrombus from t_clot (C_w = 1e5 C_th* on the step face, Phi where SSR < ssr within
- * amp_dist of the face, E, l_max 1.1 * 2h, anchors within dx/2, solid above cbp). Stop: attached length
- * within 1 % over 0.5 s, t >= t_min. history.csv adds the clot (sph_clot.h), frames the species and solid.
- * doc/bfs_clot.md: choices, runs. */
+ * amp_dist of the face, front=1 also within 2h of the clot, E, l_max 1.1 * 2h, anchors within dx/2, solid
+ * above cbp). Stop: attached length within 1 % over 0.5 s, t >= t_min. history.csv adds the clot
+ * (sph_clot.h), frames the species and solid. doc/bfs_clot.md: choices, runs. */
 #include "sph/sph_run.h"
 #include "sph/sph_mesh_build.h"
 #include "sph/sph_mesh_fill.h"
@@ -75,7 +75,7 @@ int main(int argc, char **argv)
                   : (0.5 * D1 * l1 + 0.5 * D2 * l2) / (dx * dx);
     if (sph_case_check_size(&cs, c3, r.max_n, "dx, dim", "max_n")) return cs.status;
     r.frames = (int)(r.t_end / frame_dt + 0.5); /* the frame clock's interval t_end / frames */
-    r.branch = "cbp|E|phi|ssr|amp_dist|front|k_in", r.branch_t = td.t_species; /* sweeps from before t_species */
+    r.branch = "cbp|E|phi|ssr|amp_dist|front|k_in", r.branch_t = td.t_species; /* sweeps: before t_species */
     if (sph_run_start(&r, &cs, "history.csv|probes.csv")) return cs.status;
     sph_case_phase(&cs, "geometry and fill");
     if (dim == 3) {
