@@ -13,9 +13,9 @@
  * Measured runs: doc/bfs3d.md, step2d.md, README. Stages (sph_thrombus.h): flow from 0; species from
  * t_species (Table 2, th = fi = bp = 0, ap 5 % of rp; the inlet the same; thrombin inactivation k_in,
  * beyond Table 2); thrombus from t_clot (C_w = 1e5 C_th* on the step face, Phi where SSR < ssr within
- * amp_dist of the face, front=1 also within 2h of the clot, E, l_max 1.1 * 2h, anchors within dx/2, solid
- * above cbp). Stop: attached length within 1 % over 0.5 s, t >= t_min. history.csv adds the clot
- * (sph_clot.h), frames the species and solid. doc/bfs_clot.md: choices, runs. */
+ * amp_dist of the face, front=1/2 also within 2h of any solid / the step's clot, E, l_max 1.1 * 2h,
+ * anchors within dx/2, solid above cbp). Stop: attached length within 1 % over 0.5 s, t >= t_min.
+ * history.csv adds the clot (sph_clot.h), frames the species and solid. doc/bfs_clot.md: choices, runs. */
 #include "sph/sph_run.h"
 #include "sph/sph_mesh_build.h"
 #include "sph/sph_mesh_fill.h"
@@ -61,7 +61,7 @@ int main(int argc, char **argv)
         SPH_CASE_REAL("ssr", &sp.amp_ssr_max, 10, 0, 1e6, 0, "Phi where SSR below this [1/s]"),
         SPH_CASE_REAL("amp_dist", &td.amp_dist, 0, 0, 1, SPH_CASE_AUTO,
                       "Phi only this near the step face [m] (0: 2h; 1: everywhere)"),
-        SPH_CASE_INT("front", &td.amp_front, 0, 0, 1, "1: Phi also within 2h of the clot (its surface)"),
+        SPH_CASE_INT("front", &td.amp_front, 0, 0, 2, "Phi also within 2h of 1: any solid, 2: the step clot"),
         SPH_CASE_REAL("k_in", &sp.k_in, 2 * kc, 0, 1e4, 0, "thrombin inactivation [1/s] (2 k_crit; 0: none)"),
     };
     if (sph_case_args(&cs, "bfs", argc, argv, P, sizeof P / sizeof P[0])) return cs.status;

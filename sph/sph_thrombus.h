@@ -204,11 +204,14 @@ typedef struct sph_thrombus_desc {
                              species parameters acts only within this
                              distance of the injured wall (at most 2h, the
                              mirrors' reach); 0: wherever its rule says */
-    int amp_front;        /* 1: with amp_dist > 0, the amplification also
-                             acts within 2h of any solid particle (the
-                             clot's surface, where its platelets make
-                             thrombin), so the amplified region moves with
-                             the clot; 0: the injury's neighbourhood only */
+    int amp_front;        /* with amp_dist > 0, the amplification also
+                             acts within 2h of solid particles (the clot's
+                             surface, where its platelets make thrombin),
+                             so the amplified region moves with the clot:
+                             1: of any solid; 2: of the solids bonded,
+                             through bonds, to one within amp_dist of the
+                             injury (no emboli, no other clot); 0: the
+                             injury's neighbourhood only */
     double t_species;     /* [s] stages (Stages above): species transported
                              from this time on (0: from the start) */
     double t_clot;        /* [s] trigger, amplification and the switch to
@@ -225,6 +228,7 @@ typedef struct sph_thrombus {
     double (*cw)[SPH_NSPECIES];/* [cap] work */
     double *m, *amp, *cbp;    /* [cap] mass [kg], amplification, C_bp */
     double (*foot)[3];        /* [cap] anchor foot points (NaN: none) */
+    int *grp;                 /* [2 cap] work: group roots, their flags */
     double nu0;               /* [m^2/s] the fluid's viscosity */
     sph_species_diffusion_desc dd;
     /* Figures of the last step. */
@@ -242,7 +246,7 @@ static inline void sph_thrombus_free(sph_thrombus *th)
 {
     sph_springs_free(&th->net);
     free(th->c); free(th->solid); free(th->cw); free(th->m); free(th->amp);
-    free(th->cbp); free(th->foot);
+    free(th->cbp); free(th->foot); free(th->grp);
     memset(th, 0, sizeof *th);
 }
 
@@ -268,6 +272,9 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
         (st = sph_species_params_check(&th->sp)) != SPH_OK)
         return sph_error_set(&th->err, SPH_ERR_ARG, -1, "thrombus: init: bad desc (model %d) "
                              "or species parameters", th->d.model);
+    if (th->d.amp_front < 0 || th->d.amp_front > 2)
+        return sph_error_set(&th->err, SPH_ERR_ARG, -1, "thrombus: init: amp_front %d (0, 1 or 2)",
+                             th->d.amp_front);
     /* amplification is kept by the injured wall's mirrors, which reach 2h:
      * a wider amp_dist would silently act as 2h */
     if (th->d.amp_dist > 2.0 * s->h * (1 + 1e-9))
@@ -280,7 +287,8 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
     th->cw = (double (*)[SPH_NSPECIES])calloc(cap, sizeof *th->cw); th->m = (double *)calloc(cap, sizeof *th->m);
     th->amp = (double *)calloc(cap, sizeof *th->amp); th->cbp = (double *)calloc(cap, sizeof *th->cbp);
     th->foot = (double (*)[3])malloc(cap * sizeof *th->foot);
-    if (!th->c || !th->solid || !th->cw || !th->m || !th->amp || !th->cbp || !th->foot) {
+    th->grp = (int *)malloc(2 * cap * sizeof *th->grp);
+    if (!th->c || !th->solid || !th->cw || !th->m || !th->amp || !th->cbp || !th->foot || !th->grp) {
         sph_thrombus_free(th);
         return sph_error_set(&th->err, SPH_ERR_NOMEM, -1, "thrombus: init: out of memory for "
                              "%zu rows", cap);
@@ -424,9 +432,25 @@ static inline int sph__thrombus_species(sph_thrombus *th)
                 const int64_t *fs;
                 const int *fl;
                 int64_t q;
+                int *root = th->grp, *hurt = th->grp + n;
                 sph_isph_neighbours(s, &fs, &fl);
+                if (th->d.amp_front == 2) { /* groups through bonds; those with a solid at the injury */
+                    for (i = 0; i < n; i++) root[i] = i, hurt[i] = 0;
+                    for (q = 0; q < th->net.nbond; q++) {
+                        int a = th->net.bond[q].i, b = th->net.bond[q].j;
+                        while (root[a] != a) a = root[a] = root[root[a]];
+                        while (root[b] != b) b = root[b] = root[root[b]];
+                        if (a != b) root[a > b ? a : b] = a < b ? a : b;
+                    }
+                    for (i = 0; i < n; i++) {
+                        int a = i;
+                        while (root[a] != a) a = root[a];
+                        root[i] = a;
+                        if (th->solid[i] && th->cbp[i] == 1) hurt[a] = 1;
+                    }
+                }
                 for (i = 0; i < n; i++) {
-                    if (!th->solid[i]) continue;
+                    if (!th->solid[i] || (th->d.amp_front == 2 && !hurt[root[i]])) continue;
                     th->cbp[i] = 1;
                     for (q = fs[i]; q < fs[i + 1]; q++)
                         if (fl[q] < n) th->cbp[fl[q]] = 1;

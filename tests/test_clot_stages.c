@@ -199,14 +199,20 @@ static void test_stages(void)
 /* Where Phi acts (desc.amp_dist, desc.amp_front) in the same channel at
  * rest (SSR 0 everywhere, so the shear rule alone would amplify all): with
  * amp_dist = 2 dx only the particles nearer the injured bottom wall than
- * 2 dx; with amp_front also those within 2h of a solid particle (a block
- * marked by hand in the channel's upper half), by brute-force distances.
- * Without amp_dist the whole channel. */
+ * 2 dx; with amp_front also those within 2h of a solid particle, by
+ * brute-force distances: 1, of any solid; 2, of the solids bonded (the
+ * step's springs bond solids within 2h) to one at the injury. Solids
+ * marked by hand: a block B in the upper half, and in the last two cases
+ * a column A from the injured wall up. Without amp_dist the whole channel. */
 static void test_amp_region(void)
 {
     const double H = 1e-3, dx = H / NY;
-    int mode;
-    for (mode = 0; mode < 3; mode++) { /* 0: everywhere, 1: near the injury, 2: and the clot's surface */
+    const struct { int dist, front, colA; const char *what; } M[5] = {
+        {0, 0, 0, "everywhere"}, {1, 0, 0, "within 2 dx of the injury"},
+        {1, 1, 0, "and within 2h of any solid (block B)"}, {1, 1, 1, "and within 2h of any solid (A, B)"},
+        {1, 2, 1, "and within 2h of the injury's clot (A, not B)"}};
+    int mode, count[5];
+    for (mode = 0; mode < 5; mode++) {
         sph_mesh2d w;
         sph_isph_desc d = {0};
         sph_isph s;
@@ -228,16 +234,17 @@ static void test_amp_region(void)
         sp.amp_mode = SPH_SPECIES_AMP_STEP; sp.amp_phi = phi; sp.amp_ssr_max = 10;
         sp.c_bp_star = 1e30; /* no new solids */
         td.model = SPH_THROMBUS_SPRINGS; td.sp = &sp; td.injured_region = 5;
-        td.amp_dist = mode ? 2 * dx : 0; td.amp_front = mode == 2;
+        td.amp_dist = M[mode].dist ? 2 * dx : 0; td.amp_front = M[mode].front;
         CHECK_EQ_INT(sph_thrombus_init(&th, &td, &s), SPH_OK);
-        for (i = 0; i < NX * NY; i++) /* the block: columns 8-10, rows 6-7 */
-            th.solid[i] = i % NX >= 8 && i % NX <= 10 && i / NX >= 6 && i / NX <= 7;
+        for (i = 0; i < NX * NY; i++) /* B: columns 12-14, rows 6-7; A: column 3, rows 0-5 */
+            th.solid[i] = (i % NX >= 12 && i % NX <= 14 && i / NX >= 6 && i / NX <= 7) ||
+                          (M[mode].colA && i % NX == 3 && i / NX <= 5);
         CHECK_EQ_INT(sph_thrombus_step(&th), SPH_OK);
         for (i = 0; i < NX * NY; i++) {
             int want = mode == 0 || x0[i][1] < 2 * dx;
-            for (j = 0; j < NX * NY && mode == 2 && !want; j++) {
+            for (j = 0; j < NX * NY && M[mode].front && !want; j++) {
                 double ddx = fabs(x0[i][0] - x0[j][0]);
-                if (!th.solid[j]) continue;
+                if (!th.solid[j] || (M[mode].front == 2 && j % NX != 3)) continue; /* 2: A only */
                 ddx = fmin(ddx, NX * dx - ddx); /* periodic in x */
                 r2 = ddx * ddx + (x0[i][1] - x0[j][1]) * (x0[i][1] - x0[j][1]);
                 want = r2 < 4 * s.h * s.h;
@@ -246,15 +253,16 @@ static void test_amp_region(void)
             namp += th.amp[i] == phi;
             wrong += (th.amp[i] == phi) != want || (th.amp[i] != phi && th.amp[i] != 1.0);
         }
-        printf("amplified region, %s: %d particles at Phi (want %d), %d wrong\n",
-               mode == 0 ? "everywhere" : mode == 1 ? "within 2 dx of the injury" : "and within 2h of the clot",
-               namp, want_n, wrong);
+        count[mode] = namp;
+        printf("amplified region, %s: %d particles at Phi (want %d), %d wrong; %ld bonds\n", M[mode].what,
+               namp, want_n, wrong, (long)th.net.nbond);
         CHECK_EQ_INT(wrong, 0);
-        CHECK(mode != 2 || want_n > 2 * NX + 6); /* the front added particles */
         sph_thrombus_free(&th);
         sph_isph_free(&s);
         sph_mesh2d_free(&w);
     }
+    /* each rule adds what it should: B's surface, A's, and without B's */
+    CHECK(count[2] > count[1] && count[3] > count[2] && count[4] < count[3] && count[4] > count[1]);
 }
 
 /* The history's flux slabs (sph_clot_flow) on a plane Poiseuille flow,
