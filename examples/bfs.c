@@ -22,6 +22,11 @@
 #include "sph/sph_probe.h"
 #include "sph/sph_clot.h"
 #define STEP_FACE 5 /* the trigger's wall region */
+static int below_edge(void *ctx, const double x[3]) /* amp_mask: nearer the outer wall than the step's edge */
+{
+    const double *e = (const double *)ctx; /* 2D: y < S; 3D: r > R1 */
+    return e[1] > 0 ? x[1] * x[1] + x[2] * x[2] > e[1] * e[1] : x[1] < e[0];
+}
 int main(int argc, char **argv)
 {
     const double l1 = 20e-3, l2 = 100e-3, D1 = 10e-3, D2 = 15e-3, S = 2.5e-3; /* [m] */
@@ -37,8 +42,9 @@ int main(int argc, char **argv)
     sph_error err;
     char band[512];
     double (*x0)[3] = NULL, *vol, pr[5][3], f[5][11], w0[5], q_lmin, ramp, dx, mu, probe_dt, u_mean, c3, cbp;
-    double frame_dt, t_min, kc = (sph_species_params_default(&sp), sph_species_k_crit(&sp, sp.c_init));
-    int i, k, n0 = 0, st, dim, inflow, ch, cp, due;
+    double edge[2], frame_dt, t_min;
+    double kc = (sph_species_params_default(&sp), sph_species_k_crit(&sp, sp.c_init));
+    int i, k, n0 = 0, st, dim, inflow, ch, cp, due, below;
     sph_case_param P[] = {
         SPH_CASE_INT("dim", &dim, 3, 2, 3, "3: axisymmetric expansion; 2: planar step"),
         SPH_CASE_REAL("dx", &dx, 1e-3, 1e-4, 1.25e-3, 0, "particle spacing [m] (thesis: about 4.5e-4)"),
@@ -62,6 +68,7 @@ int main(int argc, char **argv)
         SPH_CASE_REAL("amp_dist", &td.amp_dist, 0, 0, 1, SPH_CASE_AUTO,
                       "Phi only this near the step face [m] (0: 2h; 1: everywhere)"),
         SPH_CASE_INT("front", &td.amp_front, 0, 0, 2, "Phi also within 2h of 1: any solid, 2: the step clot"),
+        SPH_CASE_INT("below", &below, 0, 0, 1, "1: Phi only nearer the outer wall than the step's edge"),
         SPH_CASE_REAL("k_in", &sp.k_in, 2 * kc, 0, 1e4, 0, "thrombin inactivation [1/s] (2 k_crit; 0: none)"),
     };
     if (sph_case_args(&cs, "bfs", argc, argv, P, sizeof P / sizeof P[0])) return cs.status;
@@ -75,7 +82,7 @@ int main(int argc, char **argv)
                   : (0.5 * D1 * l1 + 0.5 * D2 * l2) / (dx * dx);
     if (sph_case_check_size(&cs, c3, r.max_n, "dx, dim", "max_n")) return cs.status;
     r.frames = (int)(r.t_end / frame_dt + 0.5); /* the frame clock's interval t_end / frames */
-    r.branch = "cbp|E|phi|ssr|amp_dist|front|k_in", r.branch_t = td.t_species; /* sweeps: before t_species */
+    r.branch = "cbp|E|phi|ssr|amp_dist|front|below|k_in", r.branch_t = td.t_species; /* sweeps from here */
     if (sph_run_start(&r, &cs, "history.csv|probes.csv")) return cs.status;
     sph_case_phase(&cs, "geometry and fill");
     if (dim == 3) {
@@ -98,6 +105,8 @@ int main(int argc, char **argv)
     sp.amp_mode = SPH_SPECIES_AMP_STEP; sp.c_bp_star = cbp * SPH_SPECIES_PER_ML;
     td.sp = &sp; td.injured_region = STEP_FACE; /* model springs, species on from t_species */
     if (td.amp_dist >= 1) td.amp_dist = 0; /* everywhere */
+    edge[0] = S, edge[1] = dim == 3 ? 0.5 * D1 : 0;
+    if (below) td.amp_mask = below_edge, td.amp_ctx = edge;
     if (sph_run_check(&r, sph_thrombus_init(&th, &td, &s), th.err.msg)) return sph_run_end(&r, "no run");
     r.th = &th;
     vol = sph_run_alloc(&r, (size_t)s.n_max, sizeof *vol); /* the lattice's: s.V is set by the first step */

@@ -212,6 +212,11 @@ typedef struct sph_thrombus_desc {
                              through bonds, to one within amp_dist of the
                              injury (no emboli, no other clot); 0: the
                              injury's neighbourhood only */
+    int (*amp_mask)(void *ctx, const double x[3]); /* non-NULL: the
+                             amplification acts only where it returns
+                             nonzero (a region of the case, e.g. below the
+                             step's edge), on top of the rules above */
+    void *amp_ctx;        /* its first argument */
     double t_species;     /* [s] stages (Stages above): species transported
                              from this time on (0: from the start) */
     double t_clot;        /* [s] trigger, amplification and the switch to
@@ -461,6 +466,11 @@ static inline int sph__thrombus_species(sph_thrombus *th)
                 if (th->amp[i] > amax) amax = th->amp[i];
             }
         }
+        if (th->d.amp_mask)
+            for (i = 0, amax = 1; i < n; i++) {
+                if (th->amp[i] != 1.0 && !th->d.amp_mask(th->d.amp_ctx, s->x[i])) th->amp[i] = 1.0;
+                if (th->amp[i] > amax) amax = th->amp[i];
+            }
         sph_isph_mirror_copy(s, sizeof *th->amp, th->amp);
     }
     th->dt_species = sph_species_diffusion_dt(&th->sp, &th->dd, amax);

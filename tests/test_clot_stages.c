@@ -203,16 +203,24 @@ static void test_stages(void)
  * brute-force distances: 1, of any solid; 2, of the solids bonded (the
  * step's springs bond solids within 2h) to one at the injury. Solids
  * marked by hand: a block B in the upper half, and in the last two cases
- * a column A from the injured wall up. Without amp_dist the whole channel. */
+ * a column A from the injured wall up. Without amp_dist the whole channel,
+ * and with amp_mask (a region of the case's) what it leaves. */
+static int lower_half(void *ctx, const double x[3])
+{
+    return x[1] < *(const double *)ctx;
+}
+
 static void test_amp_region(void)
 {
     const double H = 1e-3, dx = H / NY;
-    const struct { int dist, front, colA; const char *what; } M[5] = {
-        {0, 0, 0, "everywhere"}, {1, 0, 0, "within 2 dx of the injury"},
-        {1, 1, 0, "and within 2h of any solid (block B)"}, {1, 1, 1, "and within 2h of any solid (A, B)"},
-        {1, 2, 1, "and within 2h of the injury's clot (A, not B)"}};
-    int mode, count[5];
-    for (mode = 0; mode < 5; mode++) {
+    const struct { int dist, front, colA, mask; const char *what; } M[6] = {
+        {0, 0, 0, 0, "everywhere"}, {1, 0, 0, 0, "within 2 dx of the injury"},
+        {1, 1, 0, 0, "and within 2h of any solid (block B)"}, {1, 1, 1, 0, "and within 2h of any solid (A, B)"},
+        {1, 2, 1, 0, "and within 2h of the injury's clot (A, not B)"},
+        {0, 0, 0, 1, "everywhere, masked to y < 0.35 H (amp_mask)"}};
+    const double ymask = 0.35 * H;
+    int mode, count[6];
+    for (mode = 0; mode < 6; mode++) {
         sph_mesh2d w;
         sph_isph_desc d = {0};
         sph_isph s;
@@ -235,13 +243,14 @@ static void test_amp_region(void)
         sp.c_bp_star = 1e30; /* no new solids */
         td.model = SPH_THROMBUS_SPRINGS; td.sp = &sp; td.injured_region = 5;
         td.amp_dist = M[mode].dist ? 2 * dx : 0; td.amp_front = M[mode].front;
+        if (M[mode].mask) td.amp_mask = lower_half, td.amp_ctx = (void *)&ymask;
         CHECK_EQ_INT(sph_thrombus_init(&th, &td, &s), SPH_OK);
         for (i = 0; i < NX * NY; i++) /* B: columns 12-14, rows 6-7; A: column 3, rows 0-5 */
             th.solid[i] = (i % NX >= 12 && i % NX <= 14 && i / NX >= 6 && i / NX <= 7) ||
                           (M[mode].colA && i % NX == 3 && i / NX <= 5);
         CHECK_EQ_INT(sph_thrombus_step(&th), SPH_OK);
         for (i = 0; i < NX * NY; i++) {
-            int want = mode == 0 || x0[i][1] < 2 * dx;
+            int want = M[mode].mask ? x0[i][1] < ymask : mode == 0 || x0[i][1] < 2 * dx;
             for (j = 0; j < NX * NY && M[mode].front && !want; j++) {
                 double ddx = fabs(x0[i][0] - x0[j][0]);
                 if (!th.solid[j] || (M[mode].front == 2 && j % NX != 3)) continue; /* 2: A only */
