@@ -85,7 +85,8 @@
  * History: 2026-12 first version; 2026-12 errors in c.err, a sph_error (was
  * c.err_index), with the count kept in c.err_count; 2026-12 the passes'
  * buffers kept between builds, n's arrays with headroom (a build no
- * longer allocates).
+ * longer allocates); 2026-12 sph_cells_build_rows: lists for the first
+ * rows only (the solver's mirrors are neighbours, never rows).
  */
 #ifndef SPH_CELLS_H
 #define SPH_CELLS_H
@@ -125,6 +126,8 @@ typedef struct sph_cells_desc {
 typedef struct sph_cells {
     /* Results of the last build (read only). */
     int n;                /* particles in the last build */
+    int rows;             /* of them listed: rows [rows, n) are empty
+                             (sph_cells_build_rows; sph_cells_build: n) */
     int64_t *nb_start;    /* [n + 1] row offsets into nb */
     int *nb;              /* [nb_start[n]] neighbour indices */
     int *order;           /* [n] order[k] = particle at cell-order position k */
@@ -382,6 +385,10 @@ static inline int sph__cells_pass(sph_cells *c, int fill)
             m = sph__cells_gather(c, cell, bx, by, bz, bi, &self);
             for (k = k0; k < k1; k++) {
                 int i = c->order[k], j, cnt = 0;
+                if (i >= c->rows) { /* a candidate only: no row of its own */
+                    if (!fill) c->nb_start[i + 1] = 0;
+                    continue;
+                }
                 sph__cells_hits(m, c->sxyz[k], c->sxyz[n + k], c->sxyz[2 * (size_t)n + k],
                                 c->r2, bx, by, bz, hit);
                 hit[self + (k - k0)] = 0; /* i itself */
@@ -410,19 +417,25 @@ static inline int sph__cells_pass(sph_cells *c, int fill)
     return status;
 }
 
-/* Builds the neighbour lists of n particles at x. Enters with c from
+/* Builds the neighbour lists of the first `rows` of n particles at x:
+ * rows i < rows list every particle j < n within the radius, rows
+ * [rows, n) are empty (particles that are only neighbours, e.g. mirrors,
+ * whose own rows no operator reads: 0.28 of the rows of the step bench's
+ * pipe, and the same share of the search). Row i's list is the one
+ * sph_cells_build gives, entry for entry. Enters with c from
  * sph_cells_init (or a previous build); leaves the lists, the permutation
  * and the cell starts of this x, or an error status with empty lists. */
-static inline int sph_cells_build(sph_cells *c, int n, const double (*x)[3])
+static inline int sph_cells_build_rows(sph_cells *c, int n, int rows, const double (*x)[3])
 {
     int i, k, bad = -1, badkind = 0, st;
     int64_t total;
     sph_error_clear(&c->err);
     c->err_count = 0;
     c->n = 0;
-    if (n < 0 || c->ncell < 1 || (n > 0 && !x))
-        return sph_error_set(&c->err, SPH_ERR_ARG, -1, "cells build: n %d < 0, no positions or no init",
-                             n);
+    if (n < 0 || rows < 0 || rows > n || c->ncell < 1 || (n > 0 && !x))
+        return sph_error_set(&c->err, SPH_ERR_ARG, -1, "cells build: n %d < 0, rows %d not in "
+                             "0 .. n, no positions or no init", n, rows);
+    c->rows = rows;
     /* The arrays grow, with 1/8 headroom for a count that moves (open
      * boundaries), and are kept: a build at most the size of an earlier
      * one allocates nothing. */
@@ -510,6 +523,12 @@ SPH_OMP(omp parallel for schedule(static) if(n >= SPH_OMP_MIN))
     st = sph__cells_pass(c, 1);
     if (st != SPH_OK) return sph_error_set(&c->err, st, -1, "cells build: %s", sph_status_str(st));
     return SPH_OK;
+}
+
+/* Builds the neighbour lists of n particles at x (every row listed). */
+static inline int sph_cells_build(sph_cells *c, int n, const double (*x)[3])
+{
+    return sph_cells_build_rows(c, n, n, x);
 }
 
 #endif /* SPH_CELLS_H */

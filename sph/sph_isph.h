@@ -155,9 +155,11 @@
  * Units SI: x, dx, h [m]; u [m/s]; nu [m^2/s]; g [m/s^2]; psi [m^2/s^2]
  * (p = rho psi [Pa]); t, dt [s]; V [m^dim].
  *
- * Memory: sph_isph_init allocates every particle array for a capacity of
- * particles plus mirrors (desc.mirror_cap, default n) and owns the cells
- * and the PPE; sph_isph_free releases all of it.
+ * Memory: sph_isph_init allocates the arrays that mirrors fill (x, u, psi,
+ * V, u*, nu, the mirror rules) for s.cap = n_max + desc.mirror_cap rows
+ * (default n_max), the fluid-only ones (L^n, L^(n-1), grad psi, the shift,
+ * grad u, the PPE's right side, the force, ids, balls) for n_max, and owns
+ * the cells and the PPE; sph_isph_free releases all of it.
  *
  * Errors: every failure fills s.err (sph_status.h: status, the particle's
  * index where there is one, else -1, and one line naming the step, the
@@ -174,7 +176,10 @@
  * s.err replaces s.msg, the open-boundary rules move to sph_open.h, a
  * face for models (sph_thrombus.h uses only it); desc.ppe_density (PPE
  * volume term); sph_isph_walls_moved (moving walls); the escape check
- * through wall-free balls (desc.escape_full for the old path).
+ * through wall-free balls (desc.escape_full for the old path); the
+ * fluid-only arrays sized by n_max, no lists for the mirrors' rows, the
+ * viscous normalisation and the shift's velocity gradient fused into the
+ * passes beside them (desc.step_ref for the old path, bit-identical).
  */
 #ifndef SPH_ISPH_H
 #define SPH_ISPH_H
@@ -259,6 +264,12 @@ typedef struct sph_isph_desc {
                              same) */
     double u_blowup;      /* [m/s] Umax above this stops the run (0: none) */
     int mirror_cap;       /* mirrors the arrays can hold (0: n) */
+    int step_ref;         /* 1: the step as before doc/perf.md section 5
+                             (lists built for the mirrors' rows too; the
+                             viscous term's normalisation and the shift's
+                             velocity gradient each a pass of its own over
+                             the lists): the same answer bit for bit,
+                             slower; for the bench's baseline */
     int escape_full;      /* 1: every particle through the escape check at
                              every neighbour build (the old path); 0
                              (default): only those that left the wall-free
@@ -298,9 +309,11 @@ typedef struct sph_isph {
     double *V;            /* [cap] volumes [m^dim] */
     int *msrc;            /* [cap] mirror k -> its source fluid particle */
     double *ma, *mb;      /* [cap] PPE mirror rule psi' = a psi_src + b */
-    double (*ustar)[3], (*lap)[3], (*lap_old)[3], (*gp)[3], (*dr)[3];
-    double (*G)[9];
-    double *rhs, *nuv;
+    double (*ustar)[3];   /* [cap] u* (mirror rows filled for the divergence) */
+    double *nuv;          /* [cap] viscosity per row [m^2/s] (mirrors: desc.nu) */
+    double (*lap)[3], (*lap_old)[3], (*gp)[3], (*dr)[3]; /* [n_max] fluid rows only: */
+    double (*G)[9];       /* [n_max] L^n, L^(n-1), grad psi, shift, grad u, */
+    double *rhs;          /* [n_max] the PPE's right side */
     double (*xb)[3], *rb; /* [n_max] the escape check's wall-free balls */
     sph_cells cells;
     sph_ppe ppe;
@@ -328,7 +341,7 @@ typedef struct sph_isph {
     int remapped;         /* 1 if the last step removed or inserted */
     int n_in, n_out;      /* inserted and removed by the last step */
     int natt, seeded, begun; /* natt: the caller's arrays attached */
-    double (*fext)[3];    /* [cap] force per unit mass of this step [m/s^2]
+    double (*fext)[3];    /* [n_max] force per unit mass of this step [m/s^2]
                              (set between sph_isph_begin and _finish) */
     double buf;           /* [m] inlet buffer depth (desc.inlet_buffer) */
     double dt_cap;        /* [s] this step's cap from sph_isph_limit_dt (0: none) */
@@ -367,7 +380,7 @@ static inline int sph__isph_init(sph_isph *s, const sph_isph_desc *d, int n)
     sph_cells_desc cd;
     sph_ppe_desc pd;
     int a, st, i;
-    size_t cap;
+    size_t cap, nf;
     memset(s, 0, sizeof *s);
     s->d = *d;
     if (!s->d.dim) s->d.dim = 3;
@@ -404,12 +417,13 @@ static inline int sph__isph_init(sph_isph *s, const sph_isph_desc *d, int n)
         return sph_error_set(&s->err, SPH_ERR_ARG, -1, "isph: init: n_max %d below n %d",
                              s->n_max, n);
     cap = (size_t)s->n_max + (size_t)(s->d.mirror_cap ? s->d.mirror_cap : (s->walls ? s->n_max : 0)) + 1;
+    nf = (size_t)s->n_max + 1;
     s->cap = (int)cap;
     s->id = (long *)calloc((size_t)s->n_max + 1, sizeof *s->id);
     s->fresh = (unsigned char *)calloc((size_t)s->n_max + 1, 1);
     s->new_of_old = (int *)calloc((size_t)s->n_max + 1, sizeof *s->new_of_old);
     s->rmap = (int *)calloc((size_t)s->n_max + 1, sizeof *s->rmap);
-    s->fext = (double (*)[3])calloc(cap, sizeof *s->fext);
+    s->fext = (double (*)[3])calloc(nf, sizeof *s->fext);
     s->xb = (double (*)[3])calloc((size_t)s->n_max + 1, sizeof *s->xb);
     s->rb = (double *)calloc((size_t)s->n_max + 1, sizeof *s->rb);
     if (!s->id || !s->fresh || !s->new_of_old || !s->rmap || !s->fext || !s->xb || !s->rb)
@@ -420,9 +434,11 @@ static inline int sph__isph_init(sph_isph *s, const sph_isph_desc *d, int n)
     s->psi = (double *)calloc(cap, sizeof *s->psi); s->V = (double *)calloc(cap, sizeof *s->V);
     s->msrc = (int *)calloc(cap, sizeof *s->msrc); s->ma = (double *)calloc(cap, sizeof *s->ma);
     s->mb = (double *)calloc(cap, sizeof *s->mb); s->ustar = (double (*)[3])calloc(cap, sizeof *s->ustar);
-    s->lap = (double (*)[3])calloc(cap, sizeof *s->lap); s->lap_old = (double (*)[3])calloc(cap, sizeof *s->lap_old);
-    s->gp = (double (*)[3])calloc(cap, sizeof *s->gp); s->dr = (double (*)[3])calloc(cap, sizeof *s->dr);
-    s->G = (double (*)[9])calloc(cap, sizeof *s->G); s->rhs = (double *)calloc(cap, sizeof *s->rhs);
+    /* rows only fluid particles have (the mirrors get no viscous term,
+     * gradient, shift or PPE row): n_max, not n_max + mirror capacity */
+    s->lap = (double (*)[3])calloc(nf, sizeof *s->lap); s->lap_old = (double (*)[3])calloc(nf, sizeof *s->lap_old);
+    s->gp = (double (*)[3])calloc(nf, sizeof *s->gp); s->dr = (double (*)[3])calloc(nf, sizeof *s->dr);
+    s->G = (double (*)[9])calloc(nf, sizeof *s->G); s->rhs = (double *)calloc(nf, sizeof *s->rhs);
     s->nuv = (double *)calloc(cap, sizeof *s->nuv);
     if (!s->x || !s->u || !s->psi || !s->V || !s->msrc || !s->ma || !s->mb || !s->ustar ||
         !s->lap || !s->lap_old || !s->gp || !s->dr || !s->G || !s->rhs || !s->nuv)
@@ -724,7 +740,9 @@ static inline int sph__isph_neighbours(sph_isph *s)
         sph_mirror_ppe_coef(&s->sm, s->d.rho, s->ma, s->mb);
     }
     sph__isph_tick(s, SPH_ISPH_PH_MIRRORS, &t0);
-    st = sph_cells_build(&s->cells, s->n + s->nm, (const double (*)[3])s->x);
+    /* rows for the fluid only: no operator reads a mirror's own list */
+    st = sph_cells_build_rows(&s->cells, s->n + s->nm, s->d.step_ref ? s->n + s->nm : s->n,
+                              (const double (*)[3])s->x);
     sph__isph_tick(s, SPH_ISPH_PH_CELLS, &t0);
     if (st != SPH_OK) {
         int e = (int)s->cells.err.index;
@@ -786,8 +804,48 @@ static inline void sph__isph_lap_norm(sph_isph *s)
     }
 }
 
-/* Shift dr_i [m] of every fluid particle (lists of the current x). */
-static inline void sph__isph_shift_vectors(sph_isph *s, double dt, double umax)
+/* The same in one pass over the lists: the Laplacian of
+ * sph_ops_laplacian_vec (a = nu) and m_i of sph__isph_lap_norm summed
+ * together, each with the other's expressions in the same order, so the
+ * result is theirs bit for bit (no contraction to fused multiply-adds
+ * either way: ISO C modes compile with -ffp-contract=off) at one
+ * distance and one kernel evaluation per pair instead of two. */
+static inline void sph__isph_lap_normed(sph_isph *s)
+{
+    const int64_t *ns = s->cells.nb_start;
+    const int *nb = s->cells.nb;
+    const double (*x)[3] = (const double (*)[3])s->x, (*u)[3] = (const double (*)[3])s->u;
+    const double *V = s->V, *nu = s->nuv;
+    double (*lap)[3] = s->lap;
+    int i, n = s->n, dim = s->d.dim;
+    double eta2 = sph_domain_eta2_m2(&s->od), h = s->h;
+    SPH_OMP(omp parallel for schedule(SPH_OMP_SCHED) if(n >= SPH_OMP_MIN))
+    for (i = 0; i < n; i++) {
+        double l[3] = {0, 0, 0}, m = 0, e[3];
+        int64_t k;
+        int a;
+        for (k = ns[i]; k < ns[i + 1]; k++) {
+            int j = nb[k];
+            double r2 = sph_domain_xij(&s->od, x[i], x[j], e);
+            double f = sph_kernel_f(sqrt(r2), h, dim);
+            double w = V[j] * (nu[i] + nu[j]) * f * r2 / (r2 + eta2);
+            l[0] += w * (u[i][0] - u[j][0]);
+            l[1] += w * (u[i][1] - u[j][1]);
+            l[2] += w * (u[i][2] - u[j][2]);
+            m -= V[j] * f * r2 * r2 / (r2 + eta2);
+        }
+        lap[i][0] = l[0]; lap[i][1] = l[1]; lap[i][2] = dim == 2 ? 0.0 : l[2];
+        m /= dim;
+        if (m > 0) for (a = 0; a < 3; a++) lap[i][a] /= m;
+    }
+}
+
+/* Shift dr_i [m] of every fluid particle (lists of the current x); with
+ * grad = 1 also the velocity gradient s.G of sph_ops_velocity_gradient
+ * (L = NULL) in the same pass over the lists, its expressions in the same
+ * order, so the same G bit for bit at one distance per pair instead of
+ * two. */
+static inline void sph__isph_shift_vectors(sph_isph *s, double dt, double umax, int grad)
 {
     const int64_t *ns = s->cells.nb_start;
     const int *nb = s->cells.nb;
@@ -795,12 +853,19 @@ static inline void sph__isph_shift_vectors(sph_isph *s, double dt, double umax)
     double h = s->h, wdx = sph_kernel_w(s->d.dx, h, dim), cap = 0.2 * s->d.dx;
     SPH_OMP(omp parallel for schedule(SPH_OMP_SCHED) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++) {
-        double acc[3] = {0, 0, 0}, rsum = 0, e[3], len;
+        double acc[3] = {0, 0, 0}, rsum = 0, e[3], len, g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
         int64_t k;
         int a;
         for (k = ns[i]; k < ns[i + 1]; k++) {
             int j = nb[k];
             double r2 = sph_domain_xij(&s->od, s->x[i], s->x[j], e), r = sqrt(r2);
+            if (grad) {
+                double wg = s->V[j] * sph_kernel_f(r, h, dim);
+                for (a = 0; a < 3; a++) {
+                    double du = wg * (s->u[j][a] - s->u[i][a]);
+                    g[3 * a] += du * e[0]; g[3 * a + 1] += du * e[1]; g[3 * a + 2] += du * e[2];
+                }
+            }
             if (s->d.shift == SPH_ISPH_SHIFT_XU) {
                 if (r > 0) for (a = 0; a < 3; a++) acc[a] += e[a] / (r2 * r);
                 rsum += r;
@@ -822,6 +887,8 @@ static inline void sph__isph_shift_vectors(sph_isph *s, double dt, double umax)
         if (dim == 2) s->dr[i][2] = 0;
         len = sqrt(s->dr[i][0] * s->dr[i][0] + s->dr[i][1] * s->dr[i][1] + s->dr[i][2] * s->dr[i][2]);
         if (len > cap) for (a = 0; a < 3; a++) s->dr[i][a] *= cap / len;
+        if (grad)
+            for (a = 0; a < 9; a++) s->G[i][a] = dim == 2 && (a / 3 == 2 || a % 3 == 2) ? 0.0 : g[a];
     }
 }
 
@@ -912,10 +979,14 @@ static inline int sph__isph_predictor(sph_isph *s, double dt)
     int i, a, n = s->n, dim = s->d.dim;
     int st = sph__isph_fill_mirror_u(s, s->u, s->t);
     if (st != SPH_OK) return st;
-    sph_ops_laplacian_vec(&s->od, n, s->cells.nb_start, s->cells.nb,
-                          (const double (*)[3])s->x, s->V, s->nuv,
-                          (const double (*)[3])s->u, s->lap);
-    if (!s->d.lap_raw) sph__isph_lap_norm(s);
+    if (s->d.lap_raw || s->d.step_ref) {
+        sph_ops_laplacian_vec(&s->od, n, s->cells.nb_start, s->cells.nb,
+                              (const double (*)[3])s->x, s->V, s->nuv,
+                              (const double (*)[3])s->u, s->lap);
+        if (!s->d.lap_raw) sph__isph_lap_norm(s);
+    } else {
+        sph__isph_lap_normed(s);
+    }
     SPH_OMP(omp parallel for schedule(static) private(a) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++)
         for (a = 0; a < dim; a++) {
@@ -986,10 +1057,14 @@ static inline int sph__isph_shift(sph_isph *s, double dt, double umax)
     int i, a, n = s->n, dim = s->d.dim;
     int st = sph__isph_fill_mirror_u(s, s->u, s->t);
     if (st != SPH_OK) return st;
-    sph_ops_velocity_gradient(&s->od, n, s->cells.nb_start, s->cells.nb,
-                              (const double (*)[3])s->x, s->V, NULL,
-                              (const double (*)[3])s->u, s->G);
-    sph__isph_shift_vectors(s, dt, umax);
+    if (s->d.step_ref) {
+        sph_ops_velocity_gradient(&s->od, n, s->cells.nb_start, s->cells.nb,
+                                  (const double (*)[3])s->x, s->V, NULL,
+                                  (const double (*)[3])s->u, s->G);
+        sph__isph_shift_vectors(s, dt, umax, 0);
+    } else {
+        sph__isph_shift_vectors(s, dt, umax, 1);
+    }
     if (s->open) sph_open_shift_ports(&s->op, n, (const double (*)[3])s->x, s->dr, 2.0 * s->h, s->d.dx);
     SPH_OMP(omp parallel for schedule(static) private(a) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++) {
@@ -1079,9 +1154,10 @@ static inline int sph_isph_velocity_gradient(sph_isph *s)
 /* The face a model uses between sph_isph_begin and sph_isph_finish      */
 
 /* The neighbour lists of this step (x^n, fluid rows then mirrors): the
- * neighbours of row i are (*nb)[(*nb_start)[i] .. (*nb_start)[i + 1]).
- * Returns the rows listed, s.n + s.nm (0 outside begin .. finish, the
- * lists then those of the last shift). */
+ * neighbours (fluid and mirrors) of fluid row i < s.n are
+ * (*nb)[(*nb_start)[i] .. (*nb_start)[i + 1]); the mirrors' rows are
+ * empty (not built: no operator reads them). Returns the rows, s.n + s.nm
+ * (0 outside begin .. finish, the lists then those of the last shift). */
 static inline int sph_isph_neighbours(const sph_isph *s, const int64_t **nb_start,
                                       const int **nb)
 {

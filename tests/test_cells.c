@@ -114,6 +114,28 @@ static void random_case(int dim, const int per[3], int n, double radius)
     if (st == SPH_OK) {
         CHECK_EQ_INT(compare_brute(&d, &c, n, (const double (*)[3])x), 0);
         CHECK_EQ_INT(compare_reordered(&d, &c, n, (const double (*)[3])x), 0);
+        /* Lists for the first rows only (the solver's fluid rows, its
+         * mirrors candidates): those rows entry for entry as the full
+         * build's, the others empty. */
+        {
+            sph_cells r;
+            int rows = n / 3, bad = 0;
+            int64_t k;
+            CHECK_EQ_INT(sph_cells_init(&r, &d), SPH_OK);
+            CHECK_EQ_INT(sph_cells_build_rows(&r, n, rows, (const double (*)[3])x), SPH_OK);
+            CHECK_EQ_INT(r.rows, rows);
+            for (i = 0; i < n; i++) {
+                int64_t len = r.nb_start[i + 1] - r.nb_start[i];
+                if (i >= rows) { bad += len != 0; continue; }
+                if (len != c.nb_start[i + 1] - c.nb_start[i]) { bad++; continue; }
+                for (k = 0; k < len; k++)
+                    bad += r.nb[r.nb_start[i] + k] != c.nb[c.nb_start[i] + k];
+            }
+            CHECK_EQ_INT(bad, 0);
+            CHECK_EQ_INT(r.nb_start[n], c.nb_start[rows]);
+            CHECK_EQ_INT(sph_cells_build_rows(&r, n, n + 1, (const double (*)[3])x), SPH_ERR_ARG);
+            sph_cells_free(&r);
+        }
         /* Rebuild with the same object after a move (memory reused). */
         for (i = 0; i < n; i++)
             for (a = 0; a < dim; a++) x[i][a] += 0.05 * (urand() - 0.5);

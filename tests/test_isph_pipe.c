@@ -172,12 +172,52 @@ static void check_tube(void)
     CHECK_EQ_INT(sph_mesh_build_tube(0, D, D / ND, &m), SPH_ERR_ARG);
 }
 
+/* The step's fast path (mirror rows left out of the lists, the viscous
+ * term and its normalisation in one pass) against desc.step_ref = 1 (the
+ * two as before): 20 steps of the steady pipe, bit for bit. */
+static void check_step_ref(void)
+{
+    sph_mesh tube;
+    sph_isph s[2];
+    double dx = D / ND, L = NX * dx, (*x)[3] = NULL;
+    int n, v, i, k, same;
+    CHECK_EQ_INT(sph_mesh_build_tube(L, D, dx, &tube), SPH_OK);
+    CHECK_EQ_INT(sph_mesh_fill_tube(L, D, dx, &n, &x), SPH_OK);
+    for (v = 0; v < 2; v++) {
+        sph_isph_desc d;
+        memset(&d, 0, sizeof d);
+        d.dim = 3; d.dx = dx; d.nu = NU; d.g[0] = G; d.h_dx = HDX;
+        d.lo[0] = 0; d.hi[0] = L; d.periodic[0] = 1; d.mesh = &tube;
+        d.mirror_cap = 3 * n; d.step_ref = v;
+        CHECK_EQ_INT(sph_isph_init(&s[v], &d, n), SPH_OK);
+        for (i = 0; i < n; i++) {
+            memcpy(s[v].x[i], x[i], sizeof x[i]);
+            s[v].u[i][0] = u_exact(sqrt(x[i][1] * x[i][1] + x[i][2] * x[i][2]), -1);
+        }
+    }
+    for (k = 0; k < 20; k++)
+        for (v = 0; v < 2; v++) CHECK_EQ_INT(sph_isph_step(&s[v]), SPH_OK);
+    same = s[0].n == s[1].n && s[0].nm == s[1].nm && s[0].ppe_iter == s[1].ppe_iter &&
+           !memcmp(s[0].x, s[1].x, (size_t)(s[0].n + s[0].nm) * sizeof *s[0].x) &&
+           !memcmp(s[0].u, s[1].u, (size_t)s[0].n * sizeof *s[0].u) &&
+           !memcmp(s[0].psi, s[1].psi, (size_t)s[0].n * sizeof *s[0].psi);
+    CHECK(same);
+    CHECK(s[0].cells.nb_start[s[0].n + s[0].nm] < s[1].cells.nb_start[s[1].n + s[1].nm]);
+    printf("fast step against desc.step_ref, %d particles, %d mirrors, 20 steps: bit-identical: %s; "
+           "listed pairs %lld against %lld\n", n, s[0].nm, same ? "yes" : "no",
+           (long long)s[0].cells.nb_start[s[0].n + s[0].nm], (long long)s[1].cells.nb_start[s[1].n + s[1].nm]);
+    for (v = 0; v < 2; v++) sph_isph_free(&s[v]);
+    sph_mesh_free(&tube);
+    free(x);
+}
+
 int main(void)
 {
     pipe rest, held, cart, esc;
     double qhp = SPH_KERNEL_PI * G * pow(0.5 * D, 4) / (8 * NU);
     bessel_zeros();
     check_tube();
+    check_step_ref();
     /* The Bessel zeros and the series at t = 0 (u = 0, Q = 0): the analytic side checked. */
     CHECK_NEAR(lam[0], 2.404825557695773, 1e-12);
     CHECK_NEAR(lam[1], 5.520078110286311, 1e-12);
