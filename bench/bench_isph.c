@@ -27,13 +27,16 @@
  * default) against cold start (psi zeroed before the step); the mirror
  * phase and the step with the escape check through wall-free balls (the
  * default) against the full check of every particle (desc.escape_full,
- * the old path), and the fraction the balls leave to test (warm, cold and
- * full-escape steps alternate); the mirror phase's escape check (full) and
- * generation alone.
+ * the old path), and the fraction the balls leave to test; the cells and
+ * predictor phases and the step against desc.step_ref = 1 (lists for the
+ * mirrors' rows too, the viscous normalisation as a second sum: the step
+ * before doc/perf.md section 5, bit-identical results) (warm, cold,
+ * full-escape and ref steps alternate); the mirror phase's escape check
+ * (full) and generation alone.
  * Arguments: nlayers=141 (pipe length in dx, 99687 particles), warm=3
  * warm-up steps, steps=7 timed steps per variant, h_dx=1.3; lattice=0:
  * the step bench alone, with the process's peak RSS per particle after
- * the 1-thread steps (VmHWM, Linux). sched=1: the heavy loops' OpenMP
+ * the 1-thread warm-up steps (VmHWM, Linux). sched=1: the heavy loops' OpenMP
  * schedules against each other instead (sched_bench below; label=).
  */
 /* The heavy loops' schedule set at run time (omp_set_schedule), so that
@@ -193,25 +196,28 @@ typedef struct {
     double nm, nb; /* mirrors, neighbours per particle (last step) */
 } step_times;
 
-/* Runs 3 x `steps` steps of s in turn, so that a change of the machine's
+/* Runs 4 x `steps` steps of s in turn, so that a change of the machine's
  * load hits all alike: warm (the solver's default), cold (psi of the
- * fluid zeroed before the step) and full (warm, with desc.escape_full = 1:
- * every particle through the escape check, the old path); medians of each
- * into w, c and f. tested: the fraction of the particles the last escape
- * check of a default step tested in full (median). */
+ * fluid zeroed before the step), full (warm, with desc.escape_full = 1:
+ * every particle through the escape check, the old path) and ref (warm,
+ * desc.step_ref = 1: mirror rows listed, the viscous normalisation a
+ * second sum, the step before doc/perf.md section 5); medians of each
+ * into w, c, f and r. tested: the fraction of the particles the last
+ * escape check of a default step tested in full (median). */
 static int time_steps(sph_isph *s, int steps, step_times *w, step_times *c, step_times *f,
-                      double *tested)
+                      step_times *rf, double *tested)
 {
     enum { NS = SPH_ISPH_NPHASE + 4 };
-    double smp[3][NS][32], tst[32];
+    double smp[4][NS][32], tst[32];
     int k, p, i, v;
     if (steps > 32) steps = 32;
-    for (k = 0; k < 3 * steps; k++) {
+    for (k = 0; k < 4 * steps; k++) {
         double before[SPH_ISPH_NPHASE], t0, *q;
-        int st, cold = k % 3, j = k / 3;
+        int st, cold = k % 4, j = k / 4;
         memcpy(before, s->phase_time, sizeof before);
         if (cold == 1) for (i = 0; i < s->n; i++) s->psi[i] = 0;
         s->d.escape_full = cold == 2;
+        s->d.step_ref = cold == 3;
         t0 = bench_now();
         st = sph_isph_step(s);
         smp[cold][SPH_ISPH_NPHASE][j] = bench_now() - t0;
@@ -224,9 +230,10 @@ static int time_steps(sph_isph *s, int steps, step_times *w, step_times *c, step
         if (cold == 0) tst[j] = (double)s->sm.tested / s->n;
     }
     s->d.escape_full = 0;
+    s->d.step_ref = 0;
     *tested = bench_median(tst, steps);
-    for (v = 0; v < 3; v++) {
-        step_times *r = v == 0 ? w : v == 1 ? c : f;
+    for (v = 0; v < 4; v++) {
+        step_times *r = v == 0 ? w : v == 1 ? c : v == 2 ? f : rf;
         for (p = 0; p < SPH_ISPH_NPHASE; p++) r->ph[p] = bench_median(smp[v][p], steps);
         r->step = bench_median(smp[v][SPH_ISPH_NPHASE], steps);
         r->iters = bench_median(smp[v][SPH_ISPH_NPHASE + 1], steps);
@@ -247,7 +254,7 @@ static int step_bench(int argc, char **argv, const double lattice[3])
     int steps = (int)bench_arg_l(argc, argv, "steps", 7);
     double hdx = bench_arg_d(argc, argv, "h_dx", 1.3);
     double dx = 1e-4, D = 30 * dx, R = 0.5 * D, nu = 3.3e-6, U = 0.1, g = 4 * nu * U / (R * R);
-    double rate1 = 0, (*x0)[3] = NULL;
+    double rate1 = 0, rss = 0, (*x0)[3] = NULL;
     int n, t, i, k, st;
     sph_mesh tube;
     char cas[64];
@@ -258,7 +265,7 @@ static int step_bench(int argc, char **argv, const double lattice[3])
     for (t = 1; t <= 2; t++) {
         sph_isph_desc d;
         sph_isph s;
-        step_times w, c, f;
+        step_times w, c, f, rf;
         double tested;
         bench_set_threads(t);
         memset(&d, 0, sizeof d);
@@ -276,7 +283,8 @@ static int step_bench(int argc, char **argv, const double lattice[3])
             s.u[i][0] = U * (1 - (s.x[i][1] * s.x[i][1] + s.x[i][2] * s.x[i][2]) / (R * R));
         for (k = 0, st = SPH_OK; k < warm && st == SPH_OK; k++) st = sph_isph_step(&s);
         if (st != SPH_OK) fprintf(stderr, "step: %s: %s\n", sph_status_str(st), s.err.msg);
-        if (st == SPH_OK) st = time_steps(&s, steps, &w, &c, &f, &tested);
+        if (t == 1) rss = peak_rss(); /* the default steps' (the ref steps list more pairs) */
+        if (st == SPH_OK) st = time_steps(&s, steps, &w, &c, &f, &rf, &tested);
         if (st != SPH_OK) {
             sph_isph_free(&s);
             sph_mesh_free(&tube);
@@ -285,9 +293,9 @@ static int step_bench(int argc, char **argv, const double lattice[3])
         }
         if (t == 1) {
             printf("ISPH step, 3D pipe D = 30 dx periodic in x, %d layers, %d triangles, n = %d, "
-                   "%.0f mirrors, h = %.2f dx, %.1f neighbours per particle, medians of %d warm + %d "
-                   "cold + %d full-escape steps after %d\n", nx, tube.nt, n, w.nm, hdx, w.nb, steps,
-                   steps, steps, warm);
+                   "%.0f mirrors, h = %.2f dx, %.1f neighbours per fluid particle, medians of %d warm "
+                   "+ %d cold + %d full-escape + %d ref steps after %d\n", nx, tube.nt, n, w.nm, hdx,
+                   w.nb, steps, steps, steps, steps, warm);
             bench_header();
         }
         for (k = 0; k < SPH_ISPH_NPHASE; k++) {
@@ -300,6 +308,16 @@ static int step_bench(int argc, char **argv, const double lattice[3])
         bench_row("step", "pipe step, balls vs full", n, t, "time per step", w.step * 1e3, "ms",
                   f.step * 1e3);
         bench_row("step", "pipe escape: tested in full", n, t, "fraction", tested, "-", 0);
+        bench_row("step", "pipe cells, fluid rows vs all", n, t, "time per step",
+                  w.ph[SPH_ISPH_PH_CELLS] * 1e3, "ms", rf.ph[SPH_ISPH_PH_CELLS] * 1e3);
+        bench_row("step", "pipe predictor, fused vs two", n, t, "time per step",
+                  w.ph[SPH_ISPH_PH_PREDICTOR] * 1e3, "ms", rf.ph[SPH_ISPH_PH_PREDICTOR] * 1e3);
+        bench_row("step", "pipe shift, fused vs two", n, t, "time per step",
+                  w.ph[SPH_ISPH_PH_SHIFT] * 1e3, "ms", rf.ph[SPH_ISPH_PH_SHIFT] * 1e3);
+        bench_row("step", "pipe ppe solve (same code) vs ref", n, t, "time per step",
+                  w.ph[SPH_ISPH_PH_PPE_SOLVE] * 1e3, "ms", rf.ph[SPH_ISPH_PH_PPE_SOLVE] * 1e3);
+        bench_row("step", "pipe step vs step_ref", n, t, "time per step", w.step * 1e3, "ms",
+                  rf.step * 1e3);
         bench_row("step", "pipe whole step", n, t, "particle-steps/s", n / w.step, "1/s",
                   t > 1 ? rate1 : 0);
         if (t == 1) rate1 = n / w.step;
@@ -328,7 +346,7 @@ static int step_bench(int argc, char **argv, const double lattice[3])
                       bench_median(gen, 5) * 1e3, "ms", w.ph[SPH_ISPH_PH_MIRRORS] * 1e3);
         }
         if (t == 1 && !bench_arg_l(argc, argv, "lattice", 1)) /* the step's alone */
-            bench_row("step", "pipe peak RSS / particle", n, t, "bytes", peak_rss() / n, "B", 0);
+            bench_row("step", "pipe peak RSS / particle", n, t, "bytes", rss / n, "B", 0);
         sph_isph_free(&s);
     }
     sph_mesh_free(&tube);
