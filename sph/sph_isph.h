@@ -807,9 +807,10 @@ static inline void sph__isph_lap_norm(sph_isph *s)
 /* The same in one pass over the lists: the Laplacian of
  * sph_ops_laplacian_vec (a = nu) and m_i of sph__isph_lap_norm summed
  * together, each with the other's expressions in the same order, so the
- * result is theirs bit for bit (no contraction to fused multiply-adds
- * either way: ISO C modes compile with -ffp-contract=off) at one
- * distance and one kernel evaluation per pair instead of two. */
+ * result is theirs bit for bit (as long as the compiler contracts no
+ * product into a fused multiply-add, GCC's default in its ISO C modes,
+ * -std=c99: -ffp-contract=off; tests/test_isph_pipe.c compares the two)
+ * at one distance and one kernel evaluation per pair instead of two. */
 static inline void sph__isph_lap_normed(sph_isph *s)
 {
     const int64_t *ns = s->cells.nb_start;
