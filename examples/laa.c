@@ -2,14 +2,15 @@
  * fibrillation (flow and stasis; no thrombus yet). geometry=DIR reads DIR/boundary.inp and DIR/wall_K.txt
  * (the thesis's Appendix A files, sph_wallmotion.h); without it the synthetic chicken wing of
  * sph_mesh_laa.h is written as those files into <out>/geometry/ and read back. rhythm=sinus: the wall
- * contracts toward the centre-line, most at the tip, the appendage's volume falling by `drop` (most
- * contracted at t = 0 of the cycle, relaxed at T / 2); the 0 Pa opening lets fluid out and back in
+ * contracts toward the centre-line, most at the tip, the volume falling by `drop` (most contracted at t = 0
+ * of the cycle, relaxed at T / 2), no section below `floor` of its rest size (0.55: >= 3.3 dx across at dx
+ * = 1 mm; 0: the tip's reach 1.6 dx and the runs stop); the 0 Pa opening lets fluid out and back in
  * (sph_open.h backflow); rhythm=fibrillation: at rest. A tracer of 1 on the particles in the appendage
  * (z > 0) at the start, 0 on those entering. history.csv every 0.01 s: t, enclosed and fluid volume, out
  * and back in through the opening [m^3], mean speed in the appendage [m/s], the appendage wall's area
  * fraction with SSR < 5 1/s now and throughout the cycle so far (sph_stasis.h), the tracer's residual
- * fraction. Summary: the last whole cycle's fraction, the final residual, the run's mean speed.
- * doc/laa.md. The tip's dome has a radius near 2h: a particle by its centre mirrors in every facet. */
+ * fraction. Summary: the last whole cycle's fraction, the final residual, the run's mean speed. doc/laa.md.
+ * The tip's dome has a radius near 2h: a particle by its centre mirrors in every facet. */
 #define SPH_MIRROR_MAX_PER_PARTICLE 64
 #include "sph/sph_run.h"
 #include "sph/sph_mesh_fill.h"
@@ -45,8 +46,7 @@ int main(int argc, char **argv)
     char geo[400] = "", dir[480], path[1100];
     double (*x0)[3] = NULL, *c = NULL, *ssr = NULL, dx, mu, phase, cycle, v3, vm = 0, um = 0, usum = 0;
     double app[4] = {0, 0, 1, 0}, c0 = 1, res = 1, f5 = 0, f5c = -1, t_cyc = 0;
-    int rhythm, nfiles, n0 = 0, st, i, ch, back;
-    long ns = 0; /* steps in usum */
+    int rhythm, nfiles, n0 = 0, st, i, ch, back; long ns = 0; /* steps in usum */
     sph_case_param P[] = {
         SPH_CASE_CHOICE("rhythm", &rhythm, 0, "sinus|fibrillation", "wall motion (fibrillation: at rest)"),
         SPH_CASE_REAL("dx", &dx, 1e-3, 2e-4, 2e-3, 0, "particle spacing [m] (thesis: h 0.5 mm, dx 3.8e-4)"),
@@ -56,7 +56,7 @@ int main(int argc, char **argv)
         SPH_CASE_REAL("cycle", &cycle, 0.86, 0, 100, SPH_CASE_OPEN_LO, "cycle T [s] (thesis 0.86)"),
         SPH_CASE_REAL("phase", &phase, 0.43, 0, 100, 0, "time in the cycle at the start [s]"),
         SPH_CASE_REAL("drop", &ld.volume_drop, 0.6, 0.01, 0.9, 0, "sinus: appendage volume drop [-]"),
-        SPH_CASE_REAL("floor", &ld.min_scale, 0, 0, 0.9, 0, "sinus: floor on the section scale (0: none)"),
+        SPH_CASE_REAL("floor", &ld.min_scale, 0.55, 0, 0.9, 0, "sinus: floor on the section scale (0: none)"),
         SPH_CASE_INT("backflow", &back, 1, 0, 1, "1: the opening lets fluid back in (sph_open.h)"),
         SPH_CASE_REAL("mu", &mu, 4e-3, 1e-5, 1, 0, "dynamic viscosity [Pa s] (nu = mu / rho)"),
         SPH_RUN_RHO(&d.rho, 1060), SPH_RUN_FRAMES(&r.frames, 8), SPH_RUN_H_DX(&d.h_dx, 1.41),

@@ -60,8 +60,13 @@
  * fibrillation: the wall at rest (a = 0). desc.min_scale g_min > 0 floors
  * the factor, max(1 - a f_i, g_min): the distal sections stop at g_min of
  * their rest size (without it the tip's reach 24 %, one or two particles
- * across at dx = 1 mm) and a_max grows to keep the drop (g_min 0.4: a_max
- * 0.8142; 0.5 cannot take 60 % off).
+ * across at dx = 1 mm) and a_max grows to keep the drop, above 1 if need
+ * be (searched in [0, 4]; the floor keeps every g > 0, so no section
+ * inverts; without a floor a_max <= 1): g_min 0.4: a_max 0.8142; 0.55
+ * (examples/laa.c's default: the tip's section 4.4 x 3.3 mm across at its
+ * smallest) 1.3004, every section from s = 8 mm on reaching g_min before
+ * the most contracted instant and resting there until the relaxation
+ * takes it back above; 0.65 cannot take 60 % off (55.7 % at a = 4).
  *
  * Units SI. Memory: sph_laa_build fills L (its mesh and per-node arrays);
  * sph_laa_free releases them. Errors: SPH_ERR_ARG (desc: a bend that
@@ -73,7 +78,8 @@
  * Appendix A (files), 5.2.4 (the chicken wing, Table 3: 0.0215 s);
  * MODEL.md section 7.
  *
- * History: 2026-12 first version; 2026-12 desc.min_scale.
+ * History: 2026-12 first version; 2026-12 desc.min_scale; 2026-12 a_max above 1
+ * with a floor.
  */
 #ifndef SPH_MESH_LAA_H
 #define SPH_MESH_LAA_H
@@ -369,8 +375,8 @@ static inline int sph_laa_build(const sph_laa_desc *desc, sph_laa *L, sph_error 
     if (!work) { st = SPH_ERR_NOMEM; goto fail; }
     L->v_app = sph_laa_volume(L, 0, work);
     {   /* a_max by bisection: V(a) falls monotonically in a */
-        double lo = 0, hi = 1, want = (1 - d.volume_drop) * L->v_app;
-        double v1 = sph_laa_volume(L, 1, work);
+        double lo = 0, hi = d.min_scale > 0 ? 4 : 1, want = (1 - d.volume_drop) * L->v_app;
+        double v1 = sph_laa_volume(L, hi, work); /* (a > 1 only with a floor: no section inverts) */
         if (!(v1 < want)) {
             free(work);
             st = sph_error_set(e, SPH_ERR_ARG, -1, "laa: the motion cannot reduce the volume "

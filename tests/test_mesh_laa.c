@@ -230,7 +230,18 @@ static void floor_scale(void)
     CHECK_NEAR(gmin, 0.4, 1e-12);
     free(w);
     sph_laa_free(&L);
-    d.min_scale = 0.5;                     /* 59.98 % at most */
+    d.min_scale = 0.55;    /* the example's floor: a_max above 1 (the floor keeps every g > 0) */
+    CHECK_EQ_INT(sph_laa_build(&d, &L, &e), SPH_OK);
+    w = e.status == SPH_OK ? (double (*)[3])malloc((size_t)L.mesh.nn * sizeof *w) : NULL;
+    if (w) {
+        double r = sph_laa_volume(&L, L.a_max, w) / L.v_app;
+        printf("  floor 0.55: a_max %.4f, volume at a_max / rest %.6f\n", L.a_max, r);
+        CHECK(L.a_max > 1);
+        CHECK_NEAR(r, 0.4, 1e-9);
+        free(w);
+    }
+    sph_laa_free(&L);
+    d.min_scale = 0.65;                    /* 55.7 % at most (a <= 4) */
     CHECK_EQ_INT(sph_laa_build(&d, &L, &e), SPH_ERR_ARG);
     CHECK(strstr(e.msg, "at most") != NULL);
     d.min_scale = 1;
