@@ -100,11 +100,10 @@
  * decay rate / analytic: Xu C 0.04: 1.005, Lind A 2 / 4 / 6: 0.963 /
  * 1.013 / 0.989, none: 1.64).
  * SPH_ISPH_SHIFT_NONE to show what happens without. Every shift is capped
- * at 0.2 dx (a particle never jumps across its neighbours) and scaled
- * down so that its part toward any no-slip or slip wall is at most half
- * the distance to it (each mirror gives the distance; desc.shift_free
- * lifts it), and the velocity is corrected to first order, u_i +=
- * (grad u)_i dr_i.
+ * at 0.2 dx (a particle never jumps across its neighbours), its part
+ * toward a no-slip or slip wall at half the distance to it (each mirror
+ * gives the distance; desc.shift_free lifts it), and the velocity is
+ * corrected to first order, u_i += (grad u)_i dr_i.
  *
  * PPE volume term (desc.ppe_density = alpha, 0: off): the mixed source of
  * Asai et al. 2012 (J. Appl. Math. 2012:139583), velocity divergence plus
@@ -985,10 +984,8 @@ static inline void sph__isph_correct_move(sph_isph *s, double dt)
 
 /* 5. Shifting on the lists of x^(n+1) (sph__isph_neighbours first, with
  * the removals at the ports), restricted to the ports' planes near them,
- * scaled so that its part toward each no-slip or slip wall is at most
- * half the particle's distance to it (from each mirror, 2 d away; a
- * scaling, not a projection, so that meeting one wall's bound never breaks
- * another's at an edge; desc.shift_free: not), and the
+ * its part toward a no-slip or slip wall to half the particle's distance
+ * to it (from each mirror, 2 d away; desc.shift_free: not), and the
  * first-order field correction u += (grad u) dr. Why the wall limit: the
  * shift repels a particle from its neighbours, its mirrors included;
  * where fluid neighbours crowd it from the inside, the sum pointed at the
@@ -1012,7 +1009,7 @@ static inline int sph__isph_shift(sph_isph *s, double dt, double umax)
         if (!(r > 0)) continue;
         r = sqrt(r);   /* twice the distance to the wall; e / r its inward normal */
         for (a = 0; a < dim; a++) dn += s->dr[p][a] * e[a] / r;
-        if (dn < -0.25 * r) for (a = 0; a < dim; a++) s->dr[p][a] *= 0.25 * r / -dn;
+        if (dn < -0.25 * r) for (a = 0; a < dim; a++) s->dr[p][a] += (-0.25 * r - dn) * e[a] / r;
     }
     SPH_OMP(omp parallel for schedule(static) private(a) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++) {
