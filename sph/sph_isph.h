@@ -100,10 +100,8 @@
  * decay rate / analytic: Xu C 0.04: 1.005, Lind A 2 / 4 / 6: 0.963 /
  * 1.013 / 0.989, none: 1.64).
  * SPH_ISPH_SHIFT_NONE to show what happens without. Every shift is capped
- * at 0.2 dx (a particle never jumps across its neighbours), its part
- * toward a no-slip or slip wall at half the distance to it (each mirror
- * gives the distance; desc.shift_free lifts it), and the velocity is
- * corrected to first order, u_i += (grad u)_i dr_i.
+ * at 0.2 dx (a particle never jumps across its neighbours) and the
+ * velocity is corrected to first order, u_i += (grad u)_i dr_i.
  *
  * PPE volume term (desc.ppe_density = alpha, 0: off): the mixed source of
  * Asai et al. 2012 (J. Appl. Math. 2012:139583), velocity divergence plus
@@ -244,8 +242,6 @@ typedef struct sph_isph_desc {
                              no dt_max; 0: 1e-3) */
     int shift;            /* SPH_ISPH_SHIFT_XU (0), _LIND, _NONE */
     double shift_coef;    /* Lind A (0: 2) or Xu C (0: 0.04) */
-    int shift_free;       /* 1: a shift toward a no-slip or slip wall not limited to
-                             half the distance to it (before 2026-12; for tests) */
     double eta2;          /* [-] eta^2 / h^2 of the Laplacians (0: 0.01, as
                              MODEL.md; it biases lap low by ~1% in 2D) */
     int lap_raw;          /* 1: the Morris viscous term as is; 0 (default):
@@ -984,13 +980,7 @@ static inline void sph__isph_correct_move(sph_isph *s, double dt)
 
 /* 5. Shifting on the lists of x^(n+1) (sph__isph_neighbours first, with
  * the removals at the ports), restricted to the ports' planes near them,
- * its part toward a no-slip or slip wall to half the particle's distance
- * to it (from each mirror, 2 d away; desc.shift_free: not), and the
- * first-order field correction u += (grad u) dr. Why the wall limit: the
- * shift repels a particle from its neighbours, its mirrors included;
- * where fluid neighbours crowd it from the inside, the sum pointed at the
- * wall and moved the particle by the cap (0.2 dx) a step, through the wall
- * in two (the appendage's sinus runs, doc/laa.md; tests/test_wall_squeeze.c). */
+ * and the first-order field correction u += (grad u) dr. */
 static inline int sph__isph_shift(sph_isph *s, double dt, double umax)
 {
     int i, a, n = s->n, dim = s->d.dim;
@@ -1001,16 +991,6 @@ static inline int sph__isph_shift(sph_isph *s, double dt, double umax)
                               (const double (*)[3])s->u, s->G);
     sph__isph_shift_vectors(s, dt, umax);
     if (s->open) sph_open_shift_ports(&s->op, n, (const double (*)[3])s->x, s->dr, 2.0 * s->h, s->d.dx);
-    for (i = 0; !s->d.shift_free && i < s->nm; i++) { /* toward a wall: at most half the distance */
-        int p = s->msrc[i], c = s->sm.w[s->sm.wall[i]].cond;
-        double e[3], r, dn = 0;
-        if (c != SPH_MESH_ADHERENCE && c != SPH_MESH_VELOCITY && c != SPH_MESH_SLIP) continue;
-        r = sph_domain_xij(&s->od, s->x[p], s->x[n + i], e);
-        if (!(r > 0)) continue;
-        r = sqrt(r);   /* twice the distance to the wall; e / r its inward normal */
-        for (a = 0; a < dim; a++) dn += s->dr[p][a] * e[a] / r;
-        if (dn < -0.25 * r) for (a = 0; a < dim; a++) s->dr[p][a] += (-0.25 * r - dn) * e[a] / r;
-    }
     SPH_OMP(omp parallel for schedule(static) private(a) if(n >= SPH_OMP_MIN))
     for (i = 0; i < n; i++) {
         double du[3] = {0, 0, 0};
