@@ -64,7 +64,7 @@
  * be (searched in [0, 4]; the floor keeps every g > 0, so no section
  * inverts; without a floor a_max <= 1): g_min 0.4: a_max 0.8142; 0.55
  * (examples/laa.c's default: the tip's section 4.4 x 3.3 mm across at its
- * smallest) 1.3004, every section from s = 8 mm on reaching g_min before
+ * smallest) 1.3004, every section from s = 6 mm on reaching g_min before
  * the most contracted instant and resting there until the relaxation
  * takes it back above; 0.65 cannot take 60 % off (55.7 % at a = 4).
  *
