@@ -21,9 +21,10 @@ plot c("k2", "5e-4") u 5:8 w lp pt 7 t "near face, SSR<10, 0.5 mm", \
      c("fr5", "5e-4") u 5:8 w lp pt 11 t "clot surface, SSR<5, 0.5 mm", \
      c("gfr5", "4.1667e-4") u 5:8 w lp pt 10 dt 2 t "clot surface, SSR<5, 0.42 mm", \
      c("fr2", "5e-4") u 5:8 w lp pt 13 t "clot surface, SSR<2, 0.5 mm", \
-     c("sr2", "5e-4") u 5:8 w lp pt 4 t "step clot's surface, SSR<2, 0.5 mm"
+     c("sr2", "5e-4") u 5:8 w lp pt 4 t "step clot's surface, SSR<2, 0.5 mm", \
+     c("ur2", "4.1667e-4") u 5:8 w lp pt 6 dt 2 t "step clot's surface, SSR<2, 0.42 mm"
 set lmargin at screen 0.47
-set rmargin at screen 0.78
+set rmargin at screen 0.75
 set ylabel "height [mm]"
 set yrange [0:6]
 unset object 1
@@ -36,5 +37,6 @@ plot c("k2", "5e-4") u 5:9 w lp pt 7 t "near face, SSR<10, 0.5 mm", \
      c("fr5", "5e-4") u 5:9 w lp pt 11 t "clot surface, SSR<5, 0.5 mm", \
      c("gfr5", "4.1667e-4") u 5:9 w lp pt 10 dt 2 t "clot surface, SSR<5, 0.42 mm", \
      c("fr2", "5e-4") u 5:9 w lp pt 13 t "clot surface, SSR<2, 0.5 mm", \
-     c("sr2", "5e-4") u 5:9 w lp pt 4 t "step clot's surface, SSR<2, 0.5 mm"
+     c("sr2", "5e-4") u 5:9 w lp pt 4 t "step clot's surface, SSR<2, 0.5 mm", \
+     c("ur2", "4.1667e-4") u 5:9 w lp pt 6 dt 2 t "step clot's surface, SSR<2, 0.42 mm"
 unset multiplot
