@@ -14,8 +14,8 @@
  * t_species (Table 2, th = fi = bp = 0, ap 5 % of rp; the inlet the same; thrombin inactivation k_in,
  * beyond Table 2); thrombus from t_clot (C_w = 1e5 C_th* on the step face, Phi where SSR < ssr within
  * amp_dist of the face, front=1/2 also within 2h of any solid / the step's clot, E, l_max 1.1 * 2h,
- * anchors within dx/2, solid above cbp). Stop: attached length within 1 % over 0.5 s, t >= t_min.
- * history.csv adds the clot (sph_clot.h), frames the species and solid. doc/bfs_clot.md: choices, runs. */
+ * anchors within dx/2, solid above cbp). Stop: attached length within 1 % over 0.5 s, t >= t_min; or
+ * the step clot at the outlet (no length to converge). history.csv adds the clot (sph_clot.h), frames the species and solid. doc/bfs_clot.md: choices, runs. */
 #include "sph/sph_run.h"
 #include "sph/sph_mesh_build.h"
 #include "sph/sph_mesh_fill.h"
@@ -137,6 +137,7 @@ int main(int argc, char **argv)
         if (due && sph_clot_watch_text(&w, th.broken, band, sizeof band) > 0)
             sph_run_row(&r, ch, "%.6g,%s\n", s.t, band);
         if (due && s.t >= td.t_clot && sph_clot_stop_add(&w.p.stop, s.t, w.cm.length_step)) r.halt = 1;
+        if (due && w.cm.length_step > l2 - 5 * dx) r.halt = 2; /* at the outlet: no length to converge */
         if (sph_run_due(&r, cp)) { /* u, psi, the species: 11 values per point */
             sph_probe_field pf[3] = {{s.u[0], 3, 0}, {s.psi, 1, 0}, {th.c[0], SPH_NSPECIES, 0}};
             sph_probe_shepard(&cd.dom, s.n, X, vol, NULL, 3, pf, 5, (const double (*)[3])pr, f[0], w0, NULL);
@@ -150,10 +151,10 @@ int main(int argc, char **argv)
     st = sph_run_end(&r, "dim %d dx %.3g mm %s t %.3g s%s: reattachment %.2f mm = %.2f d (thesis 17 mm = "
                      "6.8 d), flux out / in %.4f, Re %.0f, particles %d -> %d, %ld steps, CG mean %.0f; clot "
                      "(C_bp* %.3g /ml): %s, %d solid, %d embolised; wall time %.0f s", dim, dx * 1e3, inflow ?
-                     "flat" : "parabolic", s.t, w.p.stop.t_met >= 0 ? " (stop rule met)" : "", w.p.xr * 1e3,
-                     w.p.xr / S, w.p.flux[0] != 0 ? w.p.flux[1] / w.p.flux[0] : 0.0, u_mean * D1 / d.nu, n0,
-                     s.n, s.step, s.step ? (double)r.cg_sum / s.step : 0.0, cbp, band, w.cm.solid,
-                     w.cm.embolised, sph_run_wall(&r));
+                     "flat" : "parabolic", s.t, w.p.stop.t_met >= 0 ? " (stop rule met)" : r.halt == 2 ?
+                     " (clot at the outlet)" : "", w.p.xr * 1e3, w.p.xr / S, w.p.flux[0] != 0 ? w.p.flux[1] /
+                     w.p.flux[0] : 0.0, u_mean * D1 / d.nu, n0, s.n, s.step, s.step ? (double)r.cg_sum /
+                     s.step : 0.0, cbp, band, w.cm.solid, w.cm.embolised, sph_run_wall(&r));
     sph_thrombus_free(&th);
     return st;
 }

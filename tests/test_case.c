@@ -470,6 +470,14 @@ static void bfs_run(void)
     n = slurp(DIR "/bfs/probes.csv", buf, sizeof buf); /* t = 0 and 0.01: five points each */
     CHECK(n > 0 && strstr(buf, "\n0.01,E,") != NULL && !strstr(buf, "nan"));
     CHECK(exists(DIR "/bfs/bfs.pvd") && !exists(DIR "/bfs/walls.vtu")); /* 2D walls: no walls.vtu */
+    /* a clot that reaches the outlet ends the run there, not as a converged length: the channel at
+     * rest (SSR 0) with Phi everywhere turns solid within the first history row after t_clot */
+    rc = system("OMP_NUM_THREADS=1 out/bin/bfs dim=2 dx=5e-4 t_end=0.5 t_species=0 t_clot=0.01 amp_dist=1 "
+                "frame_dt=0.05 out=" DIR "/bfso >" DIR "/bfso.txt 2>" DIR "/bfso.err");
+    CHECK(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
+    slurp(DIR "/bfso.txt", buf, sizeof buf);
+    CHECK(strstr(buf, "bfs: dim 2 dx 0.5 mm parabolic t 0.05 s (clot at the outlet): ") != NULL);
+    CHECK(strstr(buf, "step clot length 10") != NULL); /* 100 mm and more */
 }
 
 /* The aneurysm cases, one step each: the automatic values printed (the small sac's and the giant's), exit 0,
