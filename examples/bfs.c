@@ -15,7 +15,8 @@
  * beyond Table 2); thrombus from t_clot (C_w = 1e5 C_th* on the step face, Phi where SSR < ssr within
  * amp_dist of the face, front=1/2 also within 2h of any solid / the step's clot, E, l_max 1.1 * 2h,
  * anchors within dx/2, solid above cbp). Stop: attached length within 1 % over 0.5 s, t >= t_min; or
- * the step clot at the outlet (no length to converge). history.csv adds the clot (sph_clot.h), frames the species and solid. doc/bfs_clot.md: choices, runs. */
+ * the step clot at the outlet (no length to converge). history.csv adds the clot (sph_clot.h), frames the
+ * species and solid. doc/bfs_clot.md: choices, runs. */
 #include "sph/sph_run.h"
 #include "sph/sph_mesh_build.h"
 #include "sph/sph_mesh_fill.h"
