@@ -2,7 +2,7 @@
  * mean 0.2 m/s at x = 0, zero pressure at x = L) with a spherical sac on its +y side at x = L/2 (the neck
  * width sets the offset, sph_mesh_aneurysm_offset): sac=giant (26 mm, neck 2 D; bulk and inflow thrombin
  * th0, the sigmoid lambda of eq. 5.1 on thrombin) or sac=small (dome D, neck 0.7 D), diverter=1 its wires
- * over the neck (sph_mesh_diverter; the fluid particles inside a wire held: x, u = 0, thrombin c_fd).
+ * over the neck (sph_mesh_diverter; the fluid particles inside a wire held: sph_thrombus_desc.held).
  * Stages (sph_thrombus_desc.t_species, t_clot): flow to t_flow, species to t_flow + t_species, then the
  * thrombus to t_end. geometry=FILE.stl: a user's closed STL along x (caps: sph_mesh_tag_caps). Out in
  * out/aneurysm/: geometry.stl, walls.vtu, frames, history.csv (the sac's figures, sph_sac.h), slice.csv
@@ -14,22 +14,13 @@
 #include "sph/sph_mesh_fill.h"
 #include "sph/sph_mesh_io.h"
 #define X3(a) ((const double (*)[3])(a))
-/* A step (stages by s.t: sph_thrombus_desc.t_species, t_clot), then the wires held: x, u = 0, thrombin */
-static int step(sph_thrombus *th, const unsigned char *w, double (*xw)[3], double cfd)
-{
-    int i, on = th->s->t >= th->d.t_species * (1 - 1e-12), st = sph_thrombus_step(th);
-    for (i = 0; i < th->s->n && st == SPH_OK; i++)
-        if (w[i]) memcpy(th->s->x[i], xw[i], sizeof xw[i]), memset(th->s->u[i], 0, sizeof th->s->u[i]),
-                  th->c[i][SPH_TH] = on ? cfd : th->c[i][SPH_TH];
-    return st;
-}
 int main(int argc, char **argv)
 {
     sph_isph_desc d = {0}; sph_isph s; sph_thrombus_desc td = {0}; sph_thrombus th; sph_species_params sp;
     sph_case cs; sph_run r = {0}; sph_error e; sph_mesh_diverter fd; sph_sac_desc sd = {0}; sph_sac_figs f;
     char geo[1024], path[1200], row[400];
-    double dx, D, L, ds, neck, c, u_mean, ramp, t1, t_sp, th0, cfd, rw, pitch, hist, zero[3] = {0};
-    double (*x0)[3] = NULL, (*xw)[3]; int i, n, st, sac, div, ck, nw = 0;
+    double dx, D, L, ds, neck, c, u_mean, ramp, t1, t_sp, th0, cfd, rw, pitch, hist;
+    double (*x0)[3] = NULL; int i, n, st, sac, div, ck, nw = 0;
     unsigned char *w; sph_sac_first fs = {0};
     const char *only[] = {"th0", "amp_a", "amp_n", "ssr_t", "c_fd", "rw", "pitch", "diverter"};
     sph_case_param P[] = {
@@ -50,7 +41,7 @@ int main(int argc, char **argv)
         SPH_CASE_REAL("amp_n", &sp.amp_n, 2, 0.1, 10, 0, "giant: n of lambda [-]"),
         SPH_CASE_REAL("ssr_t", &sp.amp_ssr_t, 3, 1e-6, 1e6, 0, "giant: SSR_t of lambda [1/s]"),
         SPH_CASE_REAL("E", &td.E, 200, 0, 1e9, SPH_CASE_OPEN_LO, "thrombus Young's modulus [Pa]"),
-        SPH_CASE_REAL("c_fd", &cfd, 0.09, 0, 100, 0, "diverter: thrombin held on the wires [mol/m^3]"),
+        SPH_CASE_REAL("c_fd", &cfd, 0.09, 0, 100, 0, "diverter: the wires' thrombin [mol/m^3] (0: not held)"),
         SPH_CASE_REAL("rw", &rw, 0.2e-3, 1e-6, 1e-3, 0, "diverter: wire radius [m]"),
         SPH_CASE_REAL("pitch", &pitch, 0.62e-3, 1e-6, 1e-2, 0, "diverter: distance of parallel axes [m]"),
         SPH_CASE_REAL("hist_dt", &hist, 0.05, 1e-4, 10, 0, "history.csv interval [s]"),
@@ -87,17 +78,16 @@ int main(int argc, char **argv)
     d.n_max = n + n / 2; d.u_blowup = 20 * u_mean; d.dt_max = d.cfl * dx / (2 * u_mean);
     if (sph_run_init(&r, &s, &d, n, sph_run_keep(&r, x0))) return sph_run_end(&r, "no run");
     fd = sph_mesh_diverter_neck(L, D, ds, c, rw, pitch, pitch); /* the patch: the neck and a pitch round it */
-    w = sph_run_alloc(&r, (size_t)s.n_max, 1), xw = sph_run_alloc(&r, (size_t)s.n_max, sizeof *xw);
-    for (i = 0; i < n && div; i++)
-        if (sph_mesh_diverter_dist(&fd, s.x[i]) <= rw) w[i] = 1, memcpy(xw[i], s.x[i], sizeof xw[i]), nw++;
+    w = sph_run_alloc(&r, (size_t)n, 1); /* the wires: held particles (sph_thrombus_desc.held) */
+    for (i = 0; i < n && div; i++) nw += w[i] = sph_mesh_diverter_dist(&fd, s.x[i]) <= rw;
     fprintf(stderr, "aneurysm: c %.3f mm, neck %.3f mm, AR %.2f, %d triangles, %d particles, %d on wires\n",
             c * 1e3, neck * 1e3, sph_mesh_aneurysm_ar(D, ds, c), r.mesh.nt, n, nw);
     if (!sac) sp.amp_mode = SPH_SPECIES_AMP_SMOOTH, sp.c_init[SPH_TH] = sp.c_inflow[SPH_TH] = th0;
     td.sp = &sp; td.injured_region = -1; td.t_species = t1; td.t_clot = t1 + t_sp; /* the stages */
+    td.held = w, td.held_th = cfd;
     if (sph_run_check(&r, sph_thrombus_init(&th, &td, &s), th.err.msg)) return sph_run_end(&r, "no run");
-    r.th = &th;
-    if (sph_run_attach(&r, w, 1, "") || sph_run_attach(&r, xw, sizeof *xw, zero) ||
-        sph_run_state(&r, "first", &fs, sizeof fs)) return sph_run_end(&r, "no run");
+    r.th = &th, w = th.held; /* from here the solver's rows (attached) */
+    if (sph_run_state(&r, "first", &fs, sizeof fs)) return sph_run_end(&r, "no run");
     sph_run_field(&r, sph_vtk_vector("velocity", s.u[0])), sph_run_field(&r, sph_vtk_flags("wire", w));
     sph_run_field(&r, sph_vtk_flags("solid", th.solid));
     sph_run_field(&r, sph_vtk_column("pressure", s.psi, 1, d.rho));
@@ -112,7 +102,7 @@ int main(int argc, char **argv)
             sph_sac_text(&f, row, sizeof row), sph_run_row(&r, ck, "%.6g,%s,%d\n", s.t, row, th.n_solid);
         }
         if (th.n_solid > 0) sph_sac_first_seen(&fs, &sd, s.n, X3(s.x), th.solid, w, s.t); /* once */
-    } while (sph_run_go(&r) && sph_run_stepped(&r, step(&th, w, xw, cfd), th.err.msg));
+    } while (sph_run_go(&r) && sph_run_stepped(&r, sph_thrombus_step(&th), th.err.msg));
     sph_sac_measure(&sd, s.n, X3(s.x), X3(s.u), NULL, th.solid, w, &f);
     ck = sph_run_table(&r, "slice.csv", "x,y,speed,ux,uy,solid,wire\n"); /* 0 <= z < dx at the end */
     for (i = 0; i < s.n && !cs.status; i++)

@@ -66,6 +66,9 @@
  *                   (6), move (7), inflow, shifting;
  *   clot viscosity: solid particles get nu_s = max(nu, Umax dx / Re_s)
  *                   for this step (desc.solid_re = Re_s, Stability below);
+ *   held particles: (desc.held, Held particles below) back at their
+ *                   positions at init with u = 0, thrombin at
+ *                   desc.held_th if the species stage was on;
  *   dt control:     every limit through sph_isph_limit_dt (named in
  *                   s.dt_reason): before begin the last step's spring
  *                   ("spring"), species diffusion ("species diffusion")
@@ -85,6 +88,22 @@
  * no amplification; from t_clot on the injured region holds thrombin at
  * C_w, the amplification of sp.amp_mode acts and particles above C_bp*
  * turn solid. Both 0 (the default): one stage, everything from t = 0.
+ *
+ * Held particles (desc.held: a flag per particle at init; a fixed device
+ * such as a flow diverter's wires, thesis 5.1.4: "particles that compose
+ * the FD are fixed in the initial geometrical distribution", "imposing no
+ * velocity on FD particles"): after every step each held particle is put
+ * back at its position at init with u = 0, and from t_species on its
+ * thrombin is set to desc.held_th if that is > 0 (the injured wall's
+ * Dirichlet value carried by particles instead of mirrors: thrombin
+ * released at the device). They stay in the PPE, the viscous sums and the
+ * species exchange as particles (the monolithic treatment: the fluid sees
+ * u = 0 on them at every step) and may turn solid like any other; solids
+ * bond to them. Not the thrombus solid: a solid is held by springs to
+ * other solids and anchored only within dx/2 of a wall, so over an open
+ * neck it would be an elastic net moving with the flow, not a fixed
+ * device. th.held and th.x_held are attached to the solver (they follow
+ * removals; inserted particles are not held) and so are in checkpoints.
  *
  * Stability (doc/thrombus_stability.md has the measurements): a clot in a
  * fast flow needs, besides the flow's CFL,
@@ -144,7 +163,8 @@
  * through sph_isph_limit_dt, th.err replaces th.msg; 2026-12 the clot
  * viscosity (desc.solid_re, th.nu_solid, th.dt_solid) in place of the
  * clot CFL cap (desc.cfl_solid now off by default); 2026-12 stages
- * (desc.t_species, desc.t_clot).
+ * (desc.t_species, desc.t_clot); 2026-12 held particles (desc.held,
+ * desc.held_th).
  */
 #ifndef SPH_THROMBUS_H
 #define SPH_THROMBUS_H
@@ -208,6 +228,12 @@ typedef struct sph_thrombus_desc {
                              from this time on (0: from the start) */
     double t_clot;        /* [s] trigger, amplification and the switch to
                              solid from this time on (0: from the start) */
+    const unsigned char *held; /* [s.n at init] 1: the particle is held
+                             (Held particles above; copied at init); NULL:
+                             none */
+    double held_th;       /* [mol/m^3] > 0: the held particles' thrombin
+                             from t_species on; 0: theirs transported as any
+                             other particle's */
 } sph_thrombus_desc;
 
 typedef struct sph_thrombus {
@@ -220,6 +246,9 @@ typedef struct sph_thrombus {
     double (*cw)[SPH_NSPECIES];/* [cap] work */
     double *m, *amp, *cbp;    /* [cap] mass [kg], amplification, C_bp */
     double (*foot)[3];        /* [cap] anchor foot points (NaN: none) */
+    unsigned char *held;      /* [cap] 1: held (desc.held; NULL: none) */
+    double (*x_held)[3];      /* [cap] [m] their positions at init */
+    int n_held;               /* held particles at init */
     double nu0;               /* [m^2/s] the fluid's viscosity */
     sph_species_diffusion_desc dd;
     /* Figures of the last step. */
@@ -237,7 +266,7 @@ static inline void sph_thrombus_free(sph_thrombus *th)
 {
     sph_springs_free(&th->net);
     free(th->c); free(th->solid); free(th->cw); free(th->m); free(th->amp);
-    free(th->cbp); free(th->foot);
+    free(th->cbp); free(th->foot); free(th->held); free(th->x_held);
     memset(th, 0, sizeof *th);
 }
 
@@ -246,6 +275,7 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
     sph_springs_desc sd;
     double cin[SPH_NSPECIES];
     unsigned char zero = 0;
+    double zero3[3] = {0, 0, 0};
     size_t cap;
     int i, st;
     memset(th, 0, sizeof *th);
@@ -259,10 +289,10 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
     if (!(th->d.visc_factor > 0)) th->d.visc_factor = 100.0;
     if (!(th->d.k_ag > 0)) th->d.k_ag = 0.005;
     if (th->d.solid_re == 0) th->d.solid_re = 3.0;
-    if (th->d.model < 0 || th->d.model > SPH_THROMBUS_NONE ||
+    if (th->d.model < 0 || th->d.model > SPH_THROMBUS_NONE || !(th->d.held_th >= 0) ||
         (st = sph_species_params_check(&th->sp)) != SPH_OK)
-        return sph_error_set(&th->err, SPH_ERR_ARG, -1, "thrombus: init: bad desc (model %d) "
-                             "or species parameters", th->d.model);
+        return sph_error_set(&th->err, SPH_ERR_ARG, -1, "thrombus: init: bad desc (model %d, "
+                             "held_th %g) or species parameters", th->d.model, th->d.held_th);
     /* amplification is kept by the injured wall's mirrors, which reach 2h:
      * a wider amp_dist would silently act as 2h */
     if (th->d.amp_dist > 2.0 * s->h * (1 + 1e-9))
@@ -280,10 +310,26 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
         return sph_error_set(&th->err, SPH_ERR_NOMEM, -1, "thrombus: init: out of memory for "
                              "%zu rows", cap);
     }
+    if (d->held) {
+        th->held = (unsigned char *)calloc(cap, 1);
+        th->x_held = (double (*)[3])calloc(cap, sizeof *th->x_held);
+        if (!th->held || !th->x_held) {
+            sph_thrombus_free(th);
+            return sph_error_set(&th->err, SPH_ERR_NOMEM, -1, "thrombus: init: out of memory for "
+                                 "%zu held rows", cap);
+        }
+        for (i = 0; i < s->n; i++) {
+            th->held[i] = d->held[i] != 0;
+            memcpy(th->x_held[i], s->x[i], sizeof *th->x_held);
+            th->n_held += th->held[i];
+        }
+    }
     for (i = 0; i < s->n; i++) sph_species_init(&th->sp, th->c[i]);
     sph_species_inflow(&th->sp, cin);
     if ((st = sph_isph_attach(s, th->c, sizeof *th->c, cin)) != SPH_OK ||
-        (st = sph_isph_attach(s, th->solid, 1, &zero)) != SPH_OK) {
+        (st = sph_isph_attach(s, th->solid, 1, &zero)) != SPH_OK ||
+        (th->held && (st = sph_isph_attach(s, th->held, 1, &zero)) != SPH_OK) ||
+        (th->held && (st = sph_isph_attach(s, th->x_held, sizeof *th->x_held, zero3)) != SPH_OK)) {
         sph_thrombus_free(th);
         return sph_error_set(&th->err, st, -1, "thrombus: init: %s", s->err.msg);
     }
@@ -458,6 +504,21 @@ static inline int sph__thrombus_solid_viscosity(sph_thrombus *th)
     return SPH_OK;
 }
 
+/* Held particles (desc.held) after the step: back to their positions at
+ * init, u = 0, thrombin at held_th if the species stage was on (sp_on, at
+ * the step's start). */
+static inline void sph__thrombus_hold(sph_thrombus *th, int sp_on)
+{
+    sph_isph *s = th->s;
+    int i;
+    for (i = 0; th->held && i < s->n; i++) {
+        if (!th->held[i]) continue;
+        memcpy(s->x[i], th->x_held[i], sizeof *th->x_held);
+        s->u[i][0] = s->u[i][1] = s->u[i][2] = 0;
+        if (sp_on && th->d.held_th > 0) th->c[i][SPH_TH] = th->d.held_th;
+    }
+}
+
 /* Remaps the network after the solver's removals / insertions. */
 static inline int sph__thrombus_remap(sph_thrombus *th)
 {
@@ -471,7 +532,7 @@ static inline int sph__thrombus_remap(sph_thrombus *th)
 static inline int sph_thrombus_step(sph_thrombus *th)
 {
     sph_isph *s = th->s;
-    int i, a, st, n;
+    int i, a, st, n, sp_on = sph__thrombus_species_on(th);
     double (*f)[3];
     const int64_t *nbs;
     const int *nb;
@@ -543,6 +604,7 @@ static inline int sph_thrombus_step(sph_thrombus *th)
     st = sph_isph_finish(s);
     if (st == SPH_OK) st = sph__thrombus_remap(th);
     if (st != SPH_OK) return sph_error_set(&th->err, st, s->err.index, "thrombus: %s", s->err.msg);
+    sph__thrombus_hold(th, sp_on);
     /* Figures. */
     th->n_solid = 0;
     for (a = 0; a < 3; a++) { th->lo[a] = HUGE_VAL; th->hi[a] = -HUGE_VAL; }

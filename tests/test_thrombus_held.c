@@ -1,0 +1,155 @@
+/* test_thrombus_held.c - held particles of the thrombus step
+ * (sph_thrombus_desc.held, held_th; sph_thrombus.h "Held particles"): a 2D
+ * channel, periodic in x, driven by a body force, with a post of held
+ * particles in its middle (a fixed device); species transported from
+ * t_species on, nothing clots (t_clot past the end).
+ *   - every step the held particles are exactly at their initial positions
+ *     with u = 0, while the free ones move;
+ *   - their thrombin is their own before t_species and held_th from then
+ *     on, and it is released: the post's neighbours end with more thrombin
+ *     than any particle far from it;
+ *   - the rest behaves as before: the run with the option is the same, bit
+ *     for bit (every particle's x, u and species, every step), as a run
+ *     without it that holds the post by hand after each step (the way a
+ *     driver did it before the option); a run with an all-zero held list
+ *     is the same as one without any;
+ *   - the post is felt: the channel's mean u_x is lower than without it;
+ *   - a negative held_th is refused at init.
+ * H = 1 mm, 20 particles across, L = 2 mm, nu = 3.3e-6 m^2/s, rho = 1060.
+ */
+#include "sph/sph_thrombus.h"
+#include "tests/check.h"
+
+static const double H = 1e-3, NU = 3.3e-6, G = 0.5, T_SP = 2e-3, C_HELD = 0.09;
+enum { NY = 20, NX = 40, N = NX * NY, STEPS = 40 };
+
+/* The post: x in (0.9, 1.1) mm, y in (0.35, 0.65) mm. */
+static int in_post(const double *x)
+{
+    return x[0] > 0.9e-3 && x[0] < 1.1e-3 && x[1] > 0.35e-3 && x[1] < 0.65e-3;
+}
+
+typedef struct {
+    sph_mesh2d w;
+    sph_isph s;
+    sph_thrombus th;
+    int st;
+} chan;
+
+/* mode 0: no held list; 1: the post held by the option; 2: an all-zero list */
+static void chan_init(chan *c, int mode, double held_th)
+{
+    sph_isph_desc d;
+    sph_thrombus_desc td;
+    unsigned char held[N];
+    double dx = H / NY;
+    int i;
+    memset(c, 0, sizeof *c);
+    sph_mesh2d_build_channel(NX * dx, H, &c->w);
+    memset(&d, 0, sizeof d);
+    d.dim = 2; d.dx = dx; d.nu = NU; d.rho = 1060; d.g[0] = G;
+    d.hi[0] = NX * dx; d.periodic[0] = 1; d.mesh2d = &c->w; d.u_blowup = 10.0;
+    c->st = sph_isph_init(&c->s, &d, N);
+    for (i = 0; i < N; i++) {
+        double y = (i / NX + 0.5) * dx;
+        c->s.x[i][0] = (i % NX + 0.5) * dx;
+        c->s.x[i][1] = y;
+        c->s.u[i][0] = in_post(c->s.x[i]) ? 0 : G / (2 * NU) * y * (H - y);
+        held[i] = mode == 1 && in_post(c->s.x[i]);
+    }
+    memset(&td, 0, sizeof td);
+    td.injured_region = -1; td.t_species = T_SP; td.t_clot = 1.0;
+    td.held = mode ? held : NULL; td.held_th = held_th;
+    if (c->st == SPH_OK) c->st = sph_thrombus_init(&c->th, &td, &c->s);
+}
+
+static void chan_free(chan *c)
+{
+    sph_thrombus_free(&c->th);
+    sph_isph_free(&c->s);
+    sph_mesh2d_free(&c->w);
+}
+
+/* The same bits: positions, velocities and species of every particle. */
+static int same(const chan *a, const chan *b)
+{
+    return a->s.n == b->s.n && !memcmp(a->s.x, b->s.x, (size_t)a->s.n * sizeof *a->s.x) &&
+           !memcmp(a->s.u, b->s.u, (size_t)a->s.n * sizeof *a->s.u) &&
+           !memcmp(a->th.c, b->th.c, (size_t)a->s.n * sizeof *a->th.c);
+}
+
+int main(void)
+{
+    static chan opt, hand, none, zero;
+    static double x0[N][3];
+    double dx = H / NY, ux_opt = 0, ux_none = 0, moved = 0, near = 0, far = 0, c_init;
+    int i, k, n_post = 0, stay = 1, th_before = 1, th_after = 1, same_hand = 1, same_zero = 1;
+    int steps_before = 0;
+    chan_init(&opt, 1, C_HELD);
+    chan_init(&hand, 0, 0);
+    chan_init(&none, 0, 0);
+    chan_init(&zero, 2, C_HELD);
+    CHECK(opt.st == SPH_OK && hand.st == SPH_OK && none.st == SPH_OK && zero.st == SPH_OK);
+    if (opt.st || hand.st || none.st || zero.st) return CHECK_DONE();
+    for (i = 0; i < N; i++) {
+        memcpy(x0[i], opt.s.x[i], sizeof x0[i]);
+        n_post += in_post(x0[i]);
+    }
+    c_init = opt.th.c[0][SPH_TH];
+    CHECK_EQ_INT(opt.th.n_held, n_post);
+    CHECK_EQ_INT(zero.th.n_held, 0);
+    CHECK(n_post == 4 * 6); /* x: 0.925 .. 1.075 mm, y: 0.375 .. 0.625 mm */
+    for (k = 0; k < STEPS && opt.st == SPH_OK && hand.st == SPH_OK; k++) {
+        int on = hand.s.t >= T_SP * (1 - 1e-12); /* the stage at the step's start */
+        steps_before += !on;
+        opt.st = sph_thrombus_step(&opt.th);
+        hand.st = sph_thrombus_step(&hand.th);
+        none.st = sph_thrombus_step(&none.th);
+        zero.st = sph_thrombus_step(&zero.th);
+        for (i = 0; i < hand.s.n && hand.st == SPH_OK; i++) /* by hand, after the step */
+            if (in_post(x0[i])) {
+                memcpy(hand.s.x[i], x0[i], sizeof x0[i]);
+                hand.s.u[i][0] = hand.s.u[i][1] = hand.s.u[i][2] = 0;
+                if (on) hand.th.c[i][SPH_TH] = C_HELD;
+            }
+        for (i = 0; i < opt.s.n; i++) {
+            if (!in_post(x0[i])) continue;
+            stay &= !memcmp(opt.s.x[i], x0[i], sizeof x0[i]) && opt.s.u[i][0] == 0 &&
+                    opt.s.u[i][1] == 0 && opt.s.u[i][2] == 0;
+            if (on) th_after &= opt.th.c[i][SPH_TH] == C_HELD;
+            else th_before &= opt.th.c[i][SPH_TH] != C_HELD;
+        }
+        same_hand &= same(&opt, &hand);
+        same_zero &= same(&zero, &none);
+    }
+    CHECK(opt.st == SPH_OK && hand.st == SPH_OK && none.st == SPH_OK && zero.st == SPH_OK);
+    CHECK(steps_before > 0 && steps_before < STEPS); /* both stages seen */
+    CHECK(stay);
+    CHECK(th_before && th_after);
+    CHECK(same_hand);
+    CHECK(same_zero);
+    for (i = 0; i < opt.s.n; i++) { /* r: the distance from the post now; e: the move (x wraps) */
+        double e[3], r = hypot(fmax(fabs(opt.s.x[i][0] - 1e-3) - 0.1e-3, 0),
+                               fmax(fabs(opt.s.x[i][1] - 0.5e-3) - 0.15e-3, 0));
+        ux_opt += opt.s.u[i][0] / opt.s.n;
+        if (in_post(x0[i])) continue;
+        if (x0[i][1] > 3 * dx && x0[i][1] < H - 3 * dx)
+            moved = fmax(moved, sqrt(sph_domain_xij(&opt.s.od, opt.s.x[i], x0[i], e)));
+        if (r < dx) near = fmax(near, opt.th.c[i][SPH_TH]);
+        if (r > 6 * dx) far = fmax(far, opt.th.c[i][SPH_TH]);
+    }
+    for (i = 0; i < none.s.n; i++) ux_none += none.s.u[i][0] / none.s.n;
+    printf("  %d held of %d, %d steps (%d before t_species), t %.3g s: free particles moved up to "
+           "%.3g dx; mean u_x %.4g m/s held, %.4g m/s without; thrombin at start %.3g, next to the "
+           "post now up to %.3g, 6 dx away up to %.3g mol/m^3\n", n_post, N, k, steps_before, opt.s.t,
+           moved / dx, ux_opt, ux_none, c_init, near, far);
+    CHECK(moved > 0.5 * dx);
+    CHECK(ux_opt < 0.95 * ux_none);
+    CHECK(near > far && far >= c_init * (1 - 1e-12));
+    chan_free(&opt); chan_free(&hand); chan_free(&none); chan_free(&zero);
+    chan_init(&opt, 1, -1); /* refused */
+    CHECK(opt.st == SPH_ERR_ARG);
+    if (opt.st != SPH_OK) sph_isph_free(&opt.s), sph_mesh2d_free(&opt.w);
+    else chan_free(&opt);
+    return CHECK_DONE();
+}
