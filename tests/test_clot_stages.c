@@ -132,23 +132,32 @@ static void test_lists(void)
 }
 
 enum { NX = 20, NY = 10 };
+/* The channel of the two tests below: NX x NY particles on the lattice of
+ * dx = H / NY, periodic in x, the bottom wall region 5, body force gx. */
+static void channel(sph_mesh2d *w, sph_isph *s, double H, double gx)
+{
+    const double dx = H / NY;
+    sph_isph_desc d = {0};
+    int i;
+    CHECK_EQ_INT(sph_mesh2d_build_channel(NX * dx, H, w), SPH_OK);
+    w->region[0] = 5; /* the bottom wall */
+    d.dim = 2; d.dx = dx; d.nu = 3.3e-6; d.rho = 1060; d.g[0] = gx;
+    d.hi[0] = NX * dx; d.periodic[0] = 1; d.mesh2d = w;
+    CHECK_EQ_INT(sph_isph_init(s, &d, NX * NY), SPH_OK);
+    for (i = 0; i < NX * NY; i++) { s->x[i][0] = (i % NX + 0.5) * dx; s->x[i][1] = (i / NX + 0.5) * dx; }
+}
+
 static void test_stages(void)
 {
     const double H = 1e-3, dx = H / NY, T1 = 0.004, T2 = 0.008, t_end = 0.012;
     sph_mesh2d w;
-    sph_isph_desc d = {0};
     sph_isph s;
     sph_thrombus_desc td = {0};
     sph_thrombus th;
     sph_species_params sp;
     double lone[SPH_NSPECIES], init[SPH_NSPECIES], dev = 0, rel = 0, thw = 0, thb = 0, ymax = 0;
     int i, k, st = SPH_OK, on1 = 0, on2 = 0, frozen = 1, solid_early = 0, nw = 0, nb = 0;
-    CHECK_EQ_INT(sph_mesh2d_build_channel(NX * dx, H, &w), SPH_OK);
-    w.region[0] = 5; /* the bottom wall */
-    d.dim = 2; d.dx = dx; d.nu = 3.3e-6; d.rho = 1060; d.g[0] = 0.1;
-    d.hi[0] = NX * dx; d.periodic[0] = 1; d.mesh2d = &w;
-    CHECK_EQ_INT(sph_isph_init(&s, &d, NX * NY), SPH_OK);
-    for (i = 0; i < NX * NY; i++) { s.x[i][0] = (i % NX + 0.5) * dx; s.x[i][1] = (i / NX + 0.5) * dx; }
+    channel(&w, &s, H, 0.1);
     sph_species_params_default(&sp);
     sp.c_bp_star = 1 * SPH_SPECIES_PER_ML;
     td.model = SPH_THROMBUS_SPRINGS; td.sp = &sp; td.injured_region = 5; td.t_species = T1; td.t_clot = T2;
@@ -222,22 +231,14 @@ static void test_amp_region(void)
     int mode, count[6];
     for (mode = 0; mode < 6; mode++) {
         sph_mesh2d w;
-        sph_isph_desc d = {0};
         sph_isph s;
         sph_thrombus_desc td = {0};
         sph_thrombus th;
         sph_species_params sp;
         double x0[NX * NY][2], r2, phi = 1e3;
         int i, j, wrong = 0, namp = 0, want_n = 0;
-        CHECK_EQ_INT(sph_mesh2d_build_channel(NX * dx, H, &w), SPH_OK);
-        w.region[0] = 5;
-        d.dim = 2; d.dx = dx; d.nu = 3.3e-6; d.rho = 1060;
-        d.hi[0] = NX * dx; d.periodic[0] = 1; d.mesh2d = &w;
-        CHECK_EQ_INT(sph_isph_init(&s, &d, NX * NY), SPH_OK);
-        for (i = 0; i < NX * NY; i++) {
-            s.x[i][0] = x0[i][0] = (i % NX + 0.5) * dx;
-            s.x[i][1] = x0[i][1] = (i / NX + 0.5) * dx;
-        }
+        channel(&w, &s, H, 0);
+        for (i = 0; i < NX * NY; i++) x0[i][0] = s.x[i][0], x0[i][1] = s.x[i][1];
         sph_species_params_default(&sp);
         sp.amp_mode = SPH_SPECIES_AMP_STEP; sp.amp_phi = phi; sp.amp_ssr_max = 10;
         sp.c_bp_star = 1e30; /* no new solids */
