@@ -201,12 +201,6 @@ typedef struct sph_clot_metrics {
     int step;                        /* its particles */
 } sph_clot_metrics;
 
-static inline int sph__clot_find(int *p, int i)
-{
-    while (p[i] != i) { p[i] = p[p[i]]; i = p[i]; }
-    return i;
-}
-
 /* g <- B^-T g... the corrected gradient: B = -sum_j V_j x_ij (x) grad_i W_ij
  * (I on a complete, regular neighbourhood; Bonet & Lok 1999) maps the
  * gradient of a linear field to B^T grad f: solve B^T y = g (dim x dim);
@@ -284,16 +278,11 @@ static inline int sph_clot_measure(const sph_clot_desc *desc, int n, int nm,
         free(par); free(has); free(c);
         return sph_error_set(err, SPH_ERR_NOMEM, -1, "clot: out of memory (%d particles)", nt);
     }
-    for (i = 0; i < n; i++) par[i] = i;
-    for (b = 0; b < net->nbond; b++) {
+    if (sph_springs_groups(net, n, par, &b) != SPH_OK) {
         int p = net->bond[b].i, q = net->bond[b].j;
-        if (p < 0 || p >= n || q < 0 || q >= n) {
-            free(par); free(has); free(c);
-            return sph_error_set(err, SPH_ERR_ARG, (long)b, "clot: bond %ld: (%d, %d) not in 0..%d",
-                                 (long)b, p, q, n - 1);
-        }
-        p = sph__clot_find(par, p); q = sph__clot_find(par, q);
-        if (p != q) par[p < q ? q : p] = p < q ? p : q;
+        free(par); free(has); free(c);
+        return sph_error_set(err, SPH_ERR_ARG, (long)b, "clot: bond %ld: (%d, %d) not in 0..%d",
+                             (long)b, p, q, n - 1);
     }
     for (b = 0; b < net->nanchor; b++) {
         int p = net->anchor[b].i;
@@ -302,13 +291,13 @@ static inline int sph_clot_measure(const sph_clot_desc *desc, int n, int nm,
             return sph_error_set(err, SPH_ERR_ARG, (long)b, "clot: anchor %ld: particle %d not in 0..%d",
                                  (long)b, p, n - 1);
         }
-        k = sph__clot_find(par, p);
+        k = par[p];
         if (fabs(net->anchor[b].x[0] - d.x_step) <= d.dx * (1 + 1e-9)) has[k] = 2; /* at the step face */
         else if (!has[k]) has[k] = 1;
     }
     /* groups: one root each (bonds join solids only) */
     for (i = 0; i < n; i++) {
-        int r = sph__clot_find(par, i);
+        int r = par[i];
         if (!solid[i]) continue;
         out->solid++;
         if (r == i) { out->groups++; if (!has[i]) out->emboli++; }

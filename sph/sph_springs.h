@@ -605,6 +605,32 @@ static inline int64_t sph_springs_anchor_new(sph_springs *net, int n,
     return cnt;
 }
 
+
+/* The network's bonded groups over particles 0..n-1: root[i] [n] is the
+ * smallest index in i's group (a particle without bonds is a group of its
+ * own). Union-find with path halving, the larger root under the smaller,
+ * so root[i] <= i throughout and one pass in index order flattens it.
+ * SPH_ERR_ARG if a bond names a particle outside 0..n-1 (*bad = that
+ * bond, if bad is not NULL). */
+static inline int sph_springs_groups(const sph_springs *net, int n, int *root, int64_t *bad)
+{
+    int64_t b;
+    int i;
+    for (i = 0; i < n; i++) root[i] = i;
+    for (b = 0; b < net->nbond; b++) {
+        int p = net->bond[b].i, q = net->bond[b].j;
+        if (p < 0 || p >= n || q < 0 || q >= n) {
+            if (bad) *bad = b;
+            return SPH_ERR_ARG;
+        }
+        while (root[p] != p) p = root[p] = root[root[p]];
+        while (root[q] != q) q = root[q] = root[root[q]];
+        if (p != q) root[p < q ? q : p] = p < q ? p : q;
+    }
+    for (i = 0; i < n; i++) root[i] = root[root[i]];
+    return SPH_OK;
+}
+
 /* Removes every bond and anchor longer than l_max (strictly) at x, keeping
  * the order of the others. n: particles in x (every bond index must be
  * < n). Returns the number removed (bonds + anchors) or a negative status

@@ -486,19 +486,12 @@ static inline int sph__thrombus_species(sph_thrombus *th)
                 int *root = th->grp, *hurt = th->grp + n;
                 sph_isph_neighbours(s, &fs, &fl);
                 if (th->d.amp_front == 2) { /* groups through bonds; those with a solid at the injury */
-                    for (i = 0; i < n; i++) root[i] = i, hurt[i] = 0;
-                    for (q = 0; q < th->net.nbond; q++) {
-                        int a = th->net.bond[q].i, b = th->net.bond[q].j;
-                        while (root[a] != a) a = root[a] = root[root[a]];
-                        while (root[b] != b) b = root[b] = root[root[b]];
-                        if (a != b) root[a > b ? a : b] = a < b ? a : b;
-                    }
-                    for (i = 0; i < n; i++) {
-                        int a = i;
-                        while (root[a] != a) a = root[a];
-                        root[i] = a;
-                        if (th->solid[i] && th->cbp[i] == 1) hurt[a] = 1;
-                    }
+                    if (sph_springs_groups(&th->net, n, root, NULL) != SPH_OK)
+                        return sph_error_set(&th->err, SPH_ERR_ARG, -1, "thrombus: a bond beyond the "
+                                             "%d particles at step %ld", n, s->step);
+                    for (i = 0; i < n; i++) hurt[i] = 0;
+                    for (i = 0; i < n; i++)
+                        if (th->solid[i] && th->cbp[i] == 1) hurt[root[i]] = 1;
                 }
                 for (i = 0; i < n; i++) {
                     if (!th->solid[i] || (th->d.amp_front == 2 && !hurt[root[i]])) continue;

@@ -1157,6 +1157,52 @@ static void test_calibration(void)
     }
 }
 
+/* sph_springs_groups against a brute-force flood fill: 60 particles, 40
+ * random bonds (a hand-built bond list), each particle's root must be the
+ * smallest index reachable from it through bonds; a bond naming particle
+ * 60 is refused with its index. */
+static void test_groups(void)
+{
+    enum { NP = 60, NB = 40 };
+    sph_springs_bond bond[NB];
+    sph_springs net;
+    int root[NP], mark[NP], stack[NP], i, k, wrong = 0, groups = 0;
+    int64_t bad = -1;
+    unsigned long seed = 7;
+    memset(&net, 0, sizeof net);
+    for (k = 0; k < NB; k++) {
+        seed = seed * 6364136223846793005UL + 1442695040888963407UL;
+        bond[k].i = (int)((seed >> 33) % NP);
+        seed = seed * 6364136223846793005UL + 1442695040888963407UL;
+        bond[k].j = (int)((seed >> 33) % NP);
+        bond[k].rest = 1;
+    }
+    net.bond = bond; net.nbond = NB;
+    CHECK_EQ_INT(sph_springs_groups(&net, NP, root, NULL), SPH_OK);
+    for (i = 0; i < NP; i++) { /* flood fill from i; its group's smallest index */
+        int top = 0, lo = i;
+        memset(mark, 0, sizeof mark);
+        mark[i] = 1; stack[top++] = i;
+        while (top) {
+            int p = stack[--top];
+            if (p < lo) lo = p;
+            for (k = 0; k < NB; k++) {
+                int o = bond[k].i == p ? bond[k].j : bond[k].j == p ? bond[k].i : -1;
+                if (o >= 0 && !mark[o]) { mark[o] = 1; stack[top++] = o; }
+            }
+        }
+        wrong += root[i] != lo;
+        groups += root[i] == i;
+    }
+    printf("groups: %d particles, %d bonds: %d groups, %d roots unlike the flood fill's\n", NP, NB, groups,
+           wrong);
+    CHECK_EQ_INT(wrong, 0);
+    CHECK(groups > 1 && groups < NP); /* some joined, not all */
+    bond[NB / 2].j = NP;
+    CHECK_EQ_INT(sph_springs_groups(&net, NP, root, &bad), SPH_ERR_ARG);
+    CHECK_EQ_INT((int)bad, NB / 2);
+}
+
 int main(void)
 {
     test_desc();
@@ -1166,5 +1212,6 @@ int main(void)
     test_break();
     test_stability();
     test_calibration();
+    test_groups();
     return CHECK_DONE();
 }
