@@ -2,7 +2,8 @@
  * (an extension beyond Table 2) against closed forms: pure decay, the linear
  * pt -> th -> out chain, the bulk's threshold k_crit (never activating
  * above it over the experiment's 30 min, activating below it when the
- * closed form says), the down-crossing of C_th* as thrombin decays, the
+ * closed form says), the bound platelets' ceiling below activation (bp -> ap0),
+ * the down-crossing of C_th* as thrombin decays, the
  * explicit update failing at a large k_in dt next to the stable one
  * holding, Phi not multiplying k_in, and the exponential form's second
  * order on Table 2's bulk with k_in (against a fine-dt run).
@@ -218,6 +219,51 @@ static void test_threshold(void)
     CHECK(rp_end < p.c_init[SPH_RP]); /* and platelets then activate */
 }
 
+/* 3b. The bound platelets' ceiling without activation, the reason the step's
+ * C_bp* sits above the bulk's ap (doc/bfs_clot.md): below C_th* rp is never
+ * activated, so ap + bp = ap0 (conservation) and the bulk's own fibrin binds
+ * its ap until bp -> ap0 from below. A threshold C_bp* = ap0 (1e7 /ml) is
+ * then the bulk's asymptote, met by any slow wall layer that gains a little ap
+ * by diffusion; one between ap0 and rp0 + ap0 needs activation, which the
+ * amplified (Phi 1e3) particle gets and the bulk does not. */
+static void test_ceiling(void)
+{
+    sph_species_params p;
+    double c[SPH_NSPECIES], ap0, rp0, bp_max = 0.0, bp1 = 0.0, bp2 = 0.0, cons = 0.0, t99 = -1.0, dt = 1e-3;
+    long k, n = (long)(1800.0 / dt + 0.5);
+    int s, st = SPH_OK;
+    sph_species_params_default(&p);
+    p.k_in = 2.0 * sph_species_k_crit(&p, p.c_init); /* bfs.c's default */
+    ap0 = p.c_init[SPH_AP], rp0 = p.c_init[SPH_RP];
+    for (s = 0; s < SPH_NSPECIES; s++) c[s] = p.c_init[s];
+    for (k = 1; k <= n; k++) {
+        if (st == SPH_OK) st = sph_species_step_expmid(&p, 1.0, dt, c);
+        if (c[SPH_BP] > bp_max) bp_max = c[SPH_BP];
+        if (fabs(c[SPH_AP] + c[SPH_BP] - ap0) / ap0 > cons) cons = fabs(c[SPH_AP] + c[SPH_BP] - ap0) / ap0;
+        if (t99 < 0 && c[SPH_BP] >= 0.99 * ap0) t99 = k * dt;
+        if (k == 1000) bp1 = c[SPH_BP];
+        if (k == 2000) bp2 = c[SPH_BP];
+    }
+    printf("ceiling, bulk at 2 k_crit: bp / ap0 %.4f at 1 s, %.4f at 2 s, 0.99 at %.3f s, %.6f at 1800 s "
+           "(max %.6f); rp %.6g /ml; |ap + bp - ap0| / ap0 <= %.1e\n", bp1 / ap0, bp2 / ap0, t99,
+           c[SPH_BP] / ap0, bp_max / ap0, c[SPH_RP] / SPH_SPECIES_PER_ML, cons);
+    CHECK_EQ_INT(st, SPH_OK);
+    CHECK(c[SPH_RP] == rp0);             /* never activated */
+    CHECK(cons < 1e-12);                  /* ap + bp conserved */
+    CHECK(bp_max <= ap0 * (1 + 1e-12));   /* the ceiling */
+    CHECK(c[SPH_BP] > 0.999 * ap0);       /* and it is reached */
+    CHECK(t99 > 0 && t99 < 5.0);          /* within the step's run time */
+    /* Phi = 1e3 (the step clot's surface): activated, bp far above ap0 */
+    for (s = 0; s < SPH_NSPECIES; s++) c[s] = p.c_init[s];
+    for (k = 1; k <= 2000; k++)
+        if (st == SPH_OK) st = sph_species_step_expmid(&p, 1e3, dt, c);
+    CHECK_EQ_INT(st, SPH_OK);
+    printf("  Phi 1e3 for 2 s: bp / ap0 %.2f (rp0 + ap0 = %.0f ap0), rp %.4g /ml\n", c[SPH_BP] / ap0,
+           (rp0 + ap0) / ap0, c[SPH_RP] / SPH_SPECIES_PER_ML);
+    CHECK(c[SPH_BP] > 2.0 * ap0);
+    CHECK(c[SPH_BP] <= (rp0 + ap0) * (1 + 1e-12));
+}
+
 /* 4. Decay through C_th* from above (pt = 0, fg = 0): k_ap = Omega / t_act
  * while th = 2 C_th* e^{-k t} >= C_th*, 0 after; rp(T) = rp0 exp(-1 / (k
  * t_act)) once it has fallen below. dt = 0.3 puts the crossing (0.347 s)
@@ -344,6 +390,7 @@ int main(void)
     test_decay();
     test_chain();
     test_threshold();
+    test_ceiling();
     test_down();
     test_stiff();
     test_phi();
