@@ -1,22 +1,15 @@
 /* bfs.c - thesis case 4.4: the backward-facing step of Taylor et al. (2014) in three stages, issue 13.
- * dim=3: axisymmetric sudden expansion along x (sph_mesh_build_expansion: inlet at x = 0, upstream Ø 10 mm
- * over 0 <= x <= l = 20 mm, the step face d = 2.5 mm at x = l, downstream Ø 15 mm to x = l + L = 120 mm);
- * dim=2: the planar step of the same d and ratio (inlet channel 5 mm high on top of the step, outlet 7.5 mm).
- * 3D ring fill; PPE volume term alpha 0.05 (doc/bfs3d.md, step2d.md). Blood rho 1060, mu 3.5e-3 Pa s;
- * Q 0.76 l/min, mean inlet speed 0.161 m/s (2D the same), parabolic or flat, ramped up over `ramp`;
- * zero-pressure outlet, no-slip walls, at rest at t = 0. Out in out/bfs/: frames (velocity, pressure),
- * walls.vtu, history.csv every 0.05 s (t, reattachment past the step [m]: last backflow-to-forward change of
- * u_x in the outer wall's layer R2 - r < dx (2D y < dx) in bins of dx, averaged since the last row;
- * recirculating volume: u_x < 0 past the step [m^3, 2D m^2]; volume flux mid inlet pipe and 5 dx before
- * the outlet [m^3/s, 2D m^2/s]), probes.csv (thesis's 5 points A-E at x = l + d/2 + k d in the symmetry
- * plane z = 0, at mid step height r = R1 + d/2; Shepard means) and the summary line (thesis: 17 mm, 6.8 d).
- * Measured runs: doc/bfs3d.md, step2d.md, README. Stages (sph_thrombus.h): flow from 0; species from
- * t_species (Table 2, th = fi = bp = 0, ap 5 % of rp; the inlet the same; thrombin inactivation k_in,
- * beyond Table 2); thrombus from t_clot (C_w = 1e5 C_th* on the step face, Phi where SSR < ssr within
- * amp_dist of the face, front=1/2 also within 2h of any solid / the step's clot, E, l_max 1.1 * 2h,
- * anchors within dx/2, solid above cbp). Stop: attached length within 1 % over 0.5 s, t >= t_min; or
- * the step clot at the outlet (no length to converge). history.csv adds the clot (sph_clot.h), frames the
- * species and solid. doc/bfs_clot.md: choices, runs. */
+ * dim=3: axisymmetric expansion along x (inlet x = 0, Ø 10 mm to the step face d = 2.5 mm at x = l = 20 mm,
+ * Ø 15 mm to x = 120 mm; ring fill, PPE volume term 0.05: doc/bfs3d.md); dim=2: the planar step of the same
+ * d and ratio (5 mm over the step, 7.5 mm past it; doc/step2d.md). Blood rho 1060, mu 3.5e-3 Pa s; Q 0.76
+ * l/min (mean inlet 0.161 m/s), parabolic or flat, ramped; 0 Pa outlet, no-slip walls, at rest at t = 0.
+ * Stages (sph_thrombus.h): flow; species from t_species (Table 2's bulk, ap 5 % of rp, inlet the same,
+ * thrombin inactivation k_in); thrombus from t_clot (C_w = 1e5 C_th* on the step face, Phi where SSR < ssr
+ * within amp_dist of the face, front=1|2 also within 2h of any solid | the step's clot, solid above cbp,
+ * E, l_max 1.1 * 2h, anchors within dx/2). Out in out/bfs/: frames, history.csv every 0.05 s (sph_clot.h's
+ * watch: reattachment, recirculating volume, fluxes, the clot), probes.csv (the thesis's points A-E, d/2
+ * then d apart past the step at mid step height, z = 0) and a summary line. Stop: the step clot's length
+ * within 1 % over 0.5 s from t_min, or the clot at the outlet. Choices and runs: doc/bfs_clot.md. */
 #include "sph/sph_run.h"
 #include "sph/sph_mesh_build.h"
 #include "sph/sph_mesh_fill.h"
