@@ -124,7 +124,7 @@ int main(int argc, char **argv)
         return sph_run_end(&r, "no run");
     do {
         const double (*X)[3] = (const double (*)[3])s.x, (*U)[3] = (const double (*)[3])s.u;
-        if (s.t > 0) sph_clot_watch_step(&w, s.n, X, U); /* every step's wall layer into the window */
+        if (s.t > 0) sph_clot_watch_step(&w, s.n, X, U, s.V, s.dt); /* every step into the window */
         if (((due = sph_run_due(&r, ch)) || s.t >= r.t_end || r.halt) &&
             sph_clot_watch_row(&w, s.n, X, U, s.V, th.solid, &th.net, due, &err) != SPH_OK)
             return sph_case_fail(&cs, err.status, "%s", err.msg), sph_run_end(&r, "failed");

@@ -597,10 +597,15 @@ static inline int sph_clot_stop_add(sph_clot_stop *r, double t, double L)
 /* A run's clot and flow history in one (issue 13's history.csv): the
  * reattachment's window (wf), the flow's figures, the stop rule and the
  * last metrics. Call sph_clot_watch_step after every step (the wall layer
- * into the bins), sph_clot_watch_row at a row's time (flow figures, clot
- * metrics by sph_clot_measure_now, the reattachment of the window, the
- * window reset when reset). A checkpoint saves wf.sum, wf.cnt (wf.nbin
- * each) and p (plain data) with sph_run_state. */
+ * into the bins, the slabs' fluxes into the window's dt-weighted sums),
+ * sph_clot_watch_row at a row's time (the recirculating volume now, the
+ * fluxes and the reattachment as the window's means, clot metrics by
+ * sph_clot_measure_now; the window reset when reset). The fluxes are time
+ * means because a step's flux pulses: each inlet layer inserted at once
+ * moves the whole incompressible flow (a straight 3D pipe at 8 across:
+ * flux / Q 0.75 - 1.25 from step to step, mean 0.990; doc/bfs_clot.md).
+ * A checkpoint saves wf.sum, wf.cnt (wf.nbin each) and p (plain data)
+ * with sph_run_state. */
 typedef struct sph_clot_watch {
     sph_clot_desc desc;
     sph_clot_wallflow wf;
@@ -612,6 +617,8 @@ typedef struct sph_clot_watch {
         sph_clot_stop stop;
     } p;
     sph_clot_metrics cm;       /* the last row's */
+    double fsum[2], tsum;      /* [m^3/s s], [s] the window's dt-weighted fluxes, its time (not saved: a
+                                  restart's first row averages the steps since the restart) */
 } sph_clot_watch;
 
 /* desc: the clot's; bins of dx over len [m] from the step face, band dx;
@@ -629,9 +636,14 @@ static inline int sph_clot_watch_init(sph_clot_watch *w, const sph_clot_desc *de
 
 static inline void sph_clot_watch_free(sph_clot_watch *w) { sph_clot_wallflow_free(&w->wf); }
 
-static inline void sph_clot_watch_step(sph_clot_watch *w, int n, const double (*x)[3], const double (*u)[3])
+/* After a step of dt [s] (x, u, V [m^3, 2D m^2] the step's end state). */
+static inline void sph_clot_watch_step(sph_clot_watch *w, int n, const double (*x)[3], const double (*u)[3],
+                                       const double *V, double dt)
 {
+    double f[2], vr;
     sph_clot_wallflow_add(&w->wf, &w->desc, n, x, u);
+    sph_clot_flow(&w->desc, n, x, u, V, w->p.xs, f, &vr);
+    w->fsum[0] += f[0] * dt, w->fsum[1] += f[1] * dt, w->tsum += dt;
     w->p.nsamp++;
 }
 
@@ -639,9 +651,15 @@ static inline int sph_clot_watch_row(sph_clot_watch *w, int n, const double (*x)
                                      const double *V, const unsigned char *solid, const sph_springs *net,
                                      int reset, sph_error *err)
 {
-    sph_clot_flow(&w->desc, n, x, u, V, w->p.xs, w->p.flux, &w->p.vrec);
+    double f[2];
+    sph_clot_flow(&w->desc, n, x, u, V, w->p.xs, f, &w->p.vrec);
+    w->p.flux[0] = w->tsum > 0 ? w->fsum[0] / w->tsum : f[0]; /* no step yet: the state's */
+    w->p.flux[1] = w->tsum > 0 ? w->fsum[1] / w->tsum : f[1];
     if (w->p.nsamp) w->p.xr = sph_clot_wallflow_reattach(&w->wf);
-    if (reset) { sph_clot_wallflow_reset(&w->wf); w->p.nsamp = 0; }
+    if (reset) {
+        sph_clot_wallflow_reset(&w->wf);
+        w->p.nsamp = 0, w->fsum[0] = w->fsum[1] = w->tsum = 0;
+    }
     return sph_clot_measure_now(&w->desc, n, x, solid, net, &w->cm, err);
 }
 

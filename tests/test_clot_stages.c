@@ -328,6 +328,52 @@ static void test_flux(void)
     CHECK(e8 < 0.05);
 }
 
+/* The watch's fluxes are the window's time means (sph_clot_watch_step /
+ * _row): the lattice's Poiseuille flow (a slab reads Q, one column's
+ * midpoint sum) scaled by g_k = 1 + 0.25 (-1)^k sin(k) over 37 steps of
+ * unequal dt_k; the row must read Q sum g_k dt_k / sum dt_k (summed here on
+ * its own), not the last step's Q g_36, and after the reset a new window. */
+static void test_watch_flux(void)
+{
+    enum { FX = 200 };
+    static double x[FX * NY][3], u[FX * NY][3], u0[FX * NY], V[FX * NY];
+    const double H = 1e-3, dx = H / NY, U = 0.1;
+    sph_clot_desc cd = {0};
+    sph_clot_watch w;
+    sph_springs net;
+    unsigned char solid[FX * NY] = {0};
+    sph_error err;
+    double gs = 0, ts = 0, g = 1, dt, Q = 0; /* Q: one lattice column's midpoint sum (test_flux) */
+    int i, k;
+    memset(&net, 0, sizeof net);
+    for (i = 0; i < NY; i++) Q += 6 * U / (H * H) * (i + 0.5) * dx * (H - (i + 0.5) * dx) * dx;
+    cd.dx = dx; cd.x_step = 5 * dx; cd.wall = 0; cd.dom.dim = 2;
+    for (i = 0; i < FX * NY; i++) {
+        x[i][0] = (i % FX + 0.5) * dx; x[i][1] = (i / FX + 0.5) * dx; x[i][2] = 0;
+        u0[i] = 6 * U / (H * H) * x[i][1] * (H - x[i][1]); u[i][1] = u[i][2] = 0; V[i] = dx * dx;
+    }
+    CHECK_EQ_INT(sph_clot_watch_init(&w, &cd, 150 * dx, 50 * dx, 120 * dx, 3.0), SPH_OK);
+    for (k = 0; k < 37; k++) {
+        g = 1 + 0.25 * (k % 2 ? -1 : 1) * sin((double)k), dt = 1e-4 * (1 + 0.5 * (k % 3));
+        for (i = 0; i < FX * NY; i++) u[i][0] = g * u0[i];
+        sph_clot_watch_step(&w, FX * NY, (const double (*)[3])x, (const double (*)[3])u, V, dt);
+        gs += g * dt, ts += dt;
+    }
+    CHECK_EQ_INT(sph_clot_watch_row(&w, FX * NY, (const double (*)[3])x, (const double (*)[3])u, V, solid, &net,
+                                    1, &err), SPH_OK);
+    printf("watch fluxes: row %.6f %.6f Q, window mean %.6f, last step %.6f\n", w.p.flux[0] / Q,
+           w.p.flux[1] / Q, gs / ts, g);
+    CHECK_NEAR(w.p.flux[0], Q * gs / ts, 1e-12 * Q);
+    CHECK_NEAR(w.p.flux[1], Q * gs / ts, 1e-12 * Q);
+    CHECK(fabs(gs / ts - g) > 0.1); /* the last step alone would read otherwise */
+    for (i = 0; i < FX * NY; i++) u[i][0] = 0.5 * u0[i]; /* the next window: one step at 0.5 */
+    sph_clot_watch_step(&w, FX * NY, (const double (*)[3])x, (const double (*)[3])u, V, 1e-4);
+    CHECK_EQ_INT(sph_clot_watch_row(&w, FX * NY, (const double (*)[3])x, (const double (*)[3])u, V, solid, &net,
+                                    1, &err), SPH_OK);
+    CHECK_NEAR(w.p.flux[0], 0.5 * Q, 1e-12 * Q);
+    sph_clot_watch_free(&w);
+}
+
 int main(void)
 {
     test_stop();
@@ -335,5 +381,6 @@ int main(void)
     test_stages();
     test_amp_region();
     test_flux();
+    test_watch_flux();
     return CHECK_DONE();
 }
