@@ -55,7 +55,7 @@ int main(int argc, char **argv)
         SPH_CASE_REAL("t_species", &td.t_species, 0.5, 0, 100, 0, "species from [s]"),
         SPH_CASE_REAL("t_clot", &td.t_clot, 0.75, 0, 100, 0, "trigger, Phi and solids from [s]"),
         SPH_CASE_REAL("t_min", &t_min, 3, 0, 100, 0, "stop rule not before [s]"),
-        SPH_CASE_REAL("cbp", &cbp, 1e7, 1, 1e12, 0, "C_bp*: solid above it [PLT/ml]"),
+        SPH_CASE_REAL("cbp", &cbp, 2e7, 1, 1e12, 0, "C_bp*: solid above it [PLT/ml] (2 C_ap: bfs_clot.md)"),
         SPH_CASE_REAL("E", &td.E, 200, 0, 1e9, SPH_CASE_OPEN_LO, "clot Young's modulus [Pa]"),
         SPH_CASE_REAL("phi", &sp.amp_phi, 1e5, 1, 1e9, 0, "thrombin amplification Phi [-]"),
         SPH_CASE_REAL("ssr", &sp.amp_ssr_max, 10, 0, 1e6, 0, "Phi where SSR below this [1/s]"),
