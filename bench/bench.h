@@ -1,6 +1,16 @@
 /* bench.h - timing, medians and the results table shared by the benchmarks.
  *
  * bench_now()                 monotonic wall clock [s]
+ * bench_cpu()                 CPU time of the process, all its threads [s]
+ *                             (CLOCK_PROCESS_CPUTIME_ID): what the run got of
+ *                             the cores, so preemption by other jobs does not
+ *                             count (busy-waiting OpenMP threads do: run with
+ *                             OMP_WAIT_POLICY=passive)
+ * bench_thread_cpu()          CPU time of the calling thread [s]
+ * bench_pair_ratio(a, b, n, &q1, &q3)  median of a[k] / b[k] over n pairs
+ *                             measured side by side (quartiles in q1, q3): a
+ *                             load that drifts over many pairs cancels in each
+ *                             ratio, where a ratio of medians keeps it
  * bench_median(v, n)          median of n samples (sorts v in place)
  * bench_row(...)              prints one table row and appends it to
  *                             out/bench/results.csv with the columns
@@ -27,6 +37,16 @@ static inline double bench_now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+static inline double bench__clock(clockid_t id)
+{
+    struct timespec ts;
+    if (clock_gettime(id, &ts) != 0) return 0;
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static inline double bench_cpu(void) { return bench__clock(CLOCK_PROCESS_CPUTIME_ID); }
+static inline double bench_thread_cpu(void) { return bench__clock(CLOCK_THREAD_CPUTIME_ID); }
+
 static inline int bench__cmp(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -37,6 +57,27 @@ static inline double bench_median(double *v, int n)
 {
     qsort(v, (size_t)n, sizeof *v, bench__cmp);
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* The quartile of sorted v[0..n-1] at fraction f (linear between ranks). */
+static inline double bench__quant(const double *v, int n, double f)
+{
+    double r = f * (n - 1);
+    int i = (int)r;
+    return i + 1 < n ? v[i] + (r - i) * (v[i + 1] - v[i]) : v[n - 1];
+}
+
+static inline double bench_pair_ratio(const double *a, const double *b, int n, double *q1, double *q3)
+{
+    double r[256], m;
+    int k;
+    if (n > 256) n = 256;
+    if (n < 1) return *q1 = *q3 = 0;
+    for (k = 0; k < n; k++) r[k] = b[k] > 0 ? a[k] / b[k] : 0;
+    m = bench_median(r, n); /* sorts r */
+    *q1 = bench__quant(r, n, 0.25);
+    *q3 = bench__quant(r, n, 0.75);
+    return m;
 }
 
 static inline int bench_threads(void)

@@ -53,6 +53,7 @@
 
 #include <math.h>
 #include <stdint.h>
+#include <unistd.h>
 
 #define PI SPH_KERNEL_PI
 
@@ -422,6 +423,154 @@ static int sched_bench(int argc, char **argv)
     return st;
 }
 
+/* ---- A against B, pair by pair (ab=) ---------------------------------------
+ * Two solvers on the same pipe (the step bench's, nlayers= long; default 40
+ * layers, 28,000 particles, so that a step is about a second), stepped in turn
+ * AB BA AB BA ... (the order swapped every pair: a drift within a pair hits
+ * both alike), steps= pairs after warm= steps of each. ab=self: B is A's twin
+ * (the same desc, the same start: both compute the same bits, so every
+ * difference between their times is the measurement's); ab=coarse: A with
+ * desc.ppe_coarse = 3 (the two-level PPE), B Jacobi. Per step: wall time,
+ * process CPU time (bench_cpu) and the PPE solve phase in CPU time (the
+ * solvers' desc.clock is bench_cpu). Rows: the old measure (ratio of the wall
+ * medians), the median of the per-pair ratios of wall and of CPU time with
+ * their quartiles, and the PPE solve's; label= names the machine's condition.
+ * The run re-executes itself with OMP_WAIT_POLICY=passive unless it is set
+ * (an idle OpenMP thread that spins is CPU time that measures nothing). */
+typedef struct {
+    double wall, cpu, tcpu, solve, iters;
+} ab_sample;
+
+static int ab_pipe(sph_isph *s, const sph_mesh *tube, const double (*x0)[3], int n, int nx, double hdx,
+                   double coarse)
+{
+    double dx = 1e-4, D = 30 * dx, R = 0.5 * D, nu = 3.3e-6, U = 0.1, g = 4 * nu * U / (R * R);
+    sph_isph_desc d;
+    int i, st;
+    memset(&d, 0, sizeof d);
+    d.dim = 3; d.dx = dx; d.h_dx = hdx; d.nu = nu; d.g[0] = g;
+    d.lo[0] = 0; d.hi[0] = nx * dx; d.periodic[0] = 1;
+    d.mesh = tube; d.mirror_cap = n; d.clock = bench_cpu; d.ppe_coarse = coarse;
+    if ((st = sph_isph_init(s, &d, n)) != SPH_OK) {
+        fprintf(stderr, "ab: %s: %s\n", sph_status_str(st), s->err.msg);
+        return st;
+    }
+    memcpy(s->x, x0, (size_t)n * sizeof *x0);
+    for (i = 0; i < n; i++) s->u[i][0] = U * (1 - (s->x[i][1] * s->x[i][1] + s->x[i][2] * s->x[i][2]) / (R * R));
+    return SPH_OK;
+}
+
+static int ab_step(sph_isph *s, ab_sample *o)
+{
+    double w0 = bench_now(), c0 = bench_cpu(), t0 = bench_thread_cpu();
+    double p0 = s->phase_time[SPH_ISPH_PH_PPE_SOLVE];
+    int st = sph_isph_step(s);
+    if (st != SPH_OK) { fprintf(stderr, "ab: step: %s: %s\n", sph_status_str(st), s->err.msg); return st; }
+    if (!o) return SPH_OK;
+    o->wall = bench_now() - w0;
+    o->cpu = bench_cpu() - c0;
+    o->tcpu = bench_thread_cpu() - t0;
+    o->solve = s->phase_time[SPH_ISPH_PH_PPE_SOLVE] - p0;
+    o->iters = s->ppe_iter;
+    return SPH_OK;
+}
+
+static void ab_rows(const char *what, int n, int t, const double *a, const double *b, int m, double scale,
+                    const char *unit)
+{
+    double va[256], vb[256], q1, q3, med;
+    char cas[96];
+    int k;
+    for (k = 0; k < m; k++) va[k] = a[k] * scale, vb[k] = b[k] * scale;
+    med = bench_pair_ratio(va, vb, m, &q1, &q3);
+    snprintf(cas, sizeof cas, "%s, pair median", what);
+    bench_row("ab", cas, n, t, "ratio A/B", med, "-", 0);
+    snprintf(cas, sizeof cas, "%s, pair quartiles", what);
+    printf("%-12s %-28s %9d %3d %-22s %12.4g %-10s %12.4g %8s\n", "ab", cas, n, t, "q1 / q3", q1, "-", q3, "-");
+    (void)unit;
+}
+
+static int ab_bench(int argc, char **argv)
+{
+    const char *mode = bench__arg(argc, argv, "ab"), *label = bench__arg(argc, argv, "label");
+    int nx = (int)bench_arg_l(argc, argv, "nlayers", 40);
+    int warm = (int)bench_arg_l(argc, argv, "warm", 2);
+    int steps = (int)bench_arg_l(argc, argv, "steps", 15);
+    int thr = (int)bench_arg_l(argc, argv, "threads", 0);
+    double hdx = bench_arg_d(argc, argv, "h_dx", 1.3), (*x0)[3] = NULL;
+    int self = !strcmp(mode, "self"), n, t, k, st = SPH_OK;
+    static ab_sample sa[256], sb[256];
+    sph_mesh tube;
+    char cas[96];
+    if (!self && strcmp(mode, "coarse")) {
+        fprintf(stderr, "ab=%s: self or coarse\n", mode);
+        return SPH_ERR_ARG;
+    }
+    if (!label) label = "";
+    if (steps > 256) steps = 256;
+    if (nx < 6 || steps < 2) return SPH_ERR_ARG;
+    if ((st = sph_mesh_fill_tube(nx * 1e-4, 30e-4, 1e-4, &n, &x0)) != SPH_OK) return st;
+    if ((st = sph_mesh_build_tube(nx * 1e-4, 30e-4, 1e-4, &tube)) != SPH_OK) { free(x0); return st; }
+    printf("ISPH step, A against B stepped in turn (AB BA ...): the step bench's pipe, %d layers, n = %d, "
+           "%d pairs after %d warm-up steps each; A %s, B Jacobi; %s\n", nx, n, steps, warm,
+           self ? "Jacobi (B's twin: the same bits)" : "two-level PPE (ppe_coarse 3)", label);
+    bench_header();
+    for (t = thr ? thr : 1; t <= (thr ? thr : 2) && st == SPH_OK; t++) {
+        sph_isph A, B;
+        double wa[256], wb[256], ca[256], cb[256], pa[256], pb[256], ia[256], ib[256], cw[256];
+        const char *lb = *label ? label : "";
+        bench_set_threads(t);
+        if ((st = ab_pipe(&A, &tube, (const double (*)[3])x0, n, nx, hdx, self ? 0 : 3)) != SPH_OK) break;
+        if ((st = ab_pipe(&B, &tube, (const double (*)[3])x0, n, nx, hdx, 0)) != SPH_OK) {
+            sph_isph_free(&A);
+            break;
+        }
+        for (k = 0; k < warm && st == SPH_OK; k++)
+            if ((st = ab_step(&A, NULL)) == SPH_OK) st = ab_step(&B, NULL);
+        for (k = 0; k < steps && st == SPH_OK; k++) {
+            if (k % 2 == 0) { if ((st = ab_step(&A, &sa[k])) == SPH_OK) st = ab_step(&B, &sb[k]); }
+            else if ((st = ab_step(&B, &sb[k])) == SPH_OK) st = ab_step(&A, &sa[k]);
+        }
+        if (st == SPH_OK && self && (memcmp(A.x, B.x, (size_t)n * sizeof *A.x) ||
+                                     memcmp(A.psi, B.psi, (size_t)n * sizeof *A.psi)))
+            fprintf(stderr, "ab: the twins differ (x or psi): not the same work\n");
+        sph_isph_free(&A);
+        sph_isph_free(&B);
+        if (st != SPH_OK) break;
+        for (k = 0; k < steps; k++) {
+            wa[k] = sa[k].wall, wb[k] = sb[k].wall, ca[k] = sa[k].cpu, cb[k] = sb[k].cpu;
+            pa[k] = sa[k].solve, pb[k] = sb[k].solve, ia[k] = sa[k].iters, ib[k] = sb[k].iters;
+            cw[k] = (sa[k].cpu + sb[k].cpu) / (sa[k].wall + sb[k].wall);
+        }
+        snprintf(cas, sizeof cas, "%s%swall, ratio of medians", lb, *lb ? " " : "");
+        {
+            double ma = bench_median(wa, steps), mb = bench_median(wb, steps);
+            for (k = 0; k < steps; k++) wa[k] = sa[k].wall, wb[k] = sb[k].wall; /* unsorted again */
+            bench_row("ab", cas, n, t, "time per step", ma * 1e3, "ms", mb * 1e3);
+        }
+        snprintf(cas, sizeof cas, "%s%swall", lb, *lb ? " " : "");
+        ab_rows(cas, n, t, wa, wb, steps, 1, "s");
+        snprintf(cas, sizeof cas, "%s%scpu", lb, *lb ? " " : "");
+        ab_rows(cas, n, t, ca, cb, steps, 1, "s");
+        snprintf(cas, sizeof cas, "%s%sppe solve cpu", lb, *lb ? " " : "");
+        ab_rows(cas, n, t, pa, pb, steps, 1, "s");
+        snprintf(cas, sizeof cas, "%s%scpu per step", lb, *lb ? " " : "");
+        {
+            double c2[256];
+            for (k = 0; k < steps; k++) c2[k] = cb[k];
+            bench_row("ab", cas, n, t, "time per step", bench_median(ca, steps) * 1e3, "ms",
+                      bench_median(c2, steps) * 1e3);
+        }
+        snprintf(cas, sizeof cas, "%s%sCG iterations", lb, *lb ? " " : "");
+        bench_row("ab", cas, n, t, "median", bench_median(ia, steps), "-", bench_median(ib, steps));
+        snprintf(cas, sizeof cas, "%s%scpu / wall", lb, *lb ? " " : "");
+        bench_row("ab", cas, n, t, "median", bench_median(cw, steps), "-", 0);
+    }
+    sph_mesh_free(&tube);
+    free(x0);
+    return st;
+}
+
 int main(int argc, char **argv)
 {
     int m = (int)bench_arg_l(argc, argv, "m", 46);
@@ -448,6 +597,12 @@ int main(int argc, char **argv)
     double lattice[3] = {0, 0, 0}; /* particle-CG-iter/s on 1, 2 threads */
     if (reps > 64) reps = 64;
     set_sched(1); /* guided: the headers' default SPH_OMP_SCHED */
+    if (bench__arg(argc, argv, "ab")) {
+        free(x); free(V); free(rhs); free(psi); free(f); free(w1); free(w2); free(w3); free(w4);
+        if (!getenv("OMP_WAIT_POLICY") && setenv("OMP_WAIT_POLICY", "passive", 1) == 0)
+            execv("/proc/self/exe", argv); /* returns only if it failed: run on as started */
+        return ab_bench(argc, argv) == SPH_OK ? 0 : 1;
+    }
     if (bench_arg_l(argc, argv, "sched", 0)) {
         free(x); free(V); free(rhs); free(psi); free(f); free(w1); free(w2); free(w3); free(w4);
         return sched_bench(argc, argv) == SPH_OK ? 0 : 1;
