@@ -153,9 +153,11 @@
  * Units SI; masses m_i = rho V_i [kg] (in 2D a particle stands for a slab
  * of depth dx: m_i = rho V_i dx, so that k_e dx and k_ag keep their 3D
  * meaning); concentrations as sph_species.h.
- * Memory: init allocates the species, flags, masses and work arrays for the
- * solver's capacity and attaches the per-particle ones to the solver (they
- * follow open-boundary removals and insertions); free releases them.
+ * Memory: init allocates the species and the amplification for the
+ * solver's capacity (s.cap: their mirror rows hold the mirrors' copies), the
+ * flags, masses, foot points and work arrays for its fluid rows (s.n_max),
+ * and attaches the per-particle ones to the solver (they follow
+ * open-boundary removals and insertions); free releases them.
  * Errors: status codes of the parts, with th.err (sph_status.h; the
  * solver's s.err.msg and index are carried over when the solver failed).
  *
@@ -255,13 +257,14 @@ typedef struct sph_thrombus {
     sph_isph *s;              /* the solver (not owned) */
     sph_springs net;
     double (*c)[SPH_NSPECIES];/* [cap] species (fluid rows, then mirrors) */
-    unsigned char *solid;     /* [cap] 1: solid (springs) or activated */
-    double (*cw)[SPH_NSPECIES];/* [cap] work */
-    double *m, *amp, *cbp;    /* [cap] mass [kg], amplification, C_bp */
-    double (*foot)[3];        /* [cap] anchor foot points (NaN: none) */
-    int *grp;                 /* [2 cap] work: group roots, their flags */
-    unsigned char *held;      /* [cap] 1: held (desc.held; NULL: none) */
-    double (*x_held)[3];      /* [cap] [m] their positions at init */
+    unsigned char *solid;     /* [n_max] 1: solid (springs) or activated */
+    double (*cw)[SPH_NSPECIES];/* [n_max] work */
+    double *m, *cbp;          /* [n_max] mass [kg], C_bp */
+    double *amp;              /* [cap] amplification (fluid rows, then mirrors) */
+    double (*foot)[3];        /* [n_max] anchor foot points (NaN: none) */
+    int *grp;                 /* [2 n_max] work: group roots, their flags */
+    unsigned char *held;      /* [n_max] 1: held (desc.held; NULL: none) */
+    double (*x_held)[3];      /* [n_max] [m] their positions at init */
     int n_held;               /* held particles at init */
     double nu0;               /* [m^2/s] the fluid's viscosity */
     sph_species_diffusion_desc dd;
@@ -290,7 +293,7 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
     double cin[SPH_NSPECIES];
     unsigned char zero = 0;
     double zero3[3] = {0, 0, 0};
-    size_t cap;
+    size_t cap, nf;
     int i, st;
     memset(th, 0, sizeof *th);
     th->d = *d;
@@ -317,24 +320,28 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
                              "mirrors' reach 2h = %g m (0: wherever the rule says)",
                              th->d.amp_dist, 2.0 * s->h);
     th->nu0 = s->d.nu;
+    /* c and amp hold the mirrors' copies (sph_isph_mirror_copy) and have the
+     * solver's capacity; the rest hold fluid rows only (the attached ones
+     * follow insertions up to n_max) */
     cap = (size_t)s->cap;
-    th->c = (double (*)[SPH_NSPECIES])calloc(cap, sizeof *th->c); th->solid = (unsigned char *)calloc(cap, 1);
-    th->cw = (double (*)[SPH_NSPECIES])calloc(cap, sizeof *th->cw); th->m = (double *)calloc(cap, sizeof *th->m);
-    th->amp = (double *)calloc(cap, sizeof *th->amp); th->cbp = (double *)calloc(cap, sizeof *th->cbp);
-    th->foot = (double (*)[3])malloc(cap * sizeof *th->foot);
-    th->grp = (int *)malloc(2 * cap * sizeof *th->grp);
+    nf = (size_t)s->n_max;
+    th->c = (double (*)[SPH_NSPECIES])calloc(cap, sizeof *th->c); th->solid = (unsigned char *)calloc(nf, 1);
+    th->cw = (double (*)[SPH_NSPECIES])calloc(nf, sizeof *th->cw); th->m = (double *)calloc(nf, sizeof *th->m);
+    th->amp = (double *)calloc(cap, sizeof *th->amp); th->cbp = (double *)calloc(nf, sizeof *th->cbp);
+    th->foot = (double (*)[3])malloc(nf * sizeof *th->foot);
+    th->grp = (int *)malloc(2 * nf * sizeof *th->grp);
     if (!th->c || !th->solid || !th->cw || !th->m || !th->amp || !th->cbp || !th->foot || !th->grp) {
         sph_thrombus_free(th);
         return sph_error_set(&th->err, SPH_ERR_NOMEM, -1, "thrombus: init: out of memory for "
                              "%zu rows", cap);
     }
     if (d->held) {
-        th->held = (unsigned char *)calloc(cap, 1);
-        th->x_held = (double (*)[3])calloc(cap, sizeof *th->x_held);
+        th->held = (unsigned char *)calloc(nf, 1);
+        th->x_held = (double (*)[3])calloc(nf, sizeof *th->x_held);
         if (!th->held || !th->x_held) {
             sph_thrombus_free(th);
             return sph_error_set(&th->err, SPH_ERR_NOMEM, -1, "thrombus: init: out of memory for "
-                                 "%zu held rows", cap);
+                                 "%zu held rows", nf);
         }
         for (i = 0; i < s->n; i++) {
             th->held[i] = d->held[i] != 0;
