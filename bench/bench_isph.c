@@ -38,6 +38,9 @@
  * the step bench alone, with the process's peak RSS per particle after
  * the 1-thread warm-up steps (VmHWM, Linux). sched=1: the heavy loops' OpenMP
  * schedules against each other instead (sched_bench below; label=).
+ * ab=self|coarse: A against B pair by pair on a shorter pipe (ab_bench
+ * below; doc/perf.md section 6): the per-pair ratios of wall and process CPU
+ * time, a measure the machine's load does not move (bench/ab_load.sh).
  */
 /* The heavy loops' schedule set at run time (omp_set_schedule), so that
  * the schedule bench compares them in one run; guided everywhere else,
@@ -429,7 +432,11 @@ static int sched_bench(int argc, char **argv)
  * AB BA AB BA ... (the order swapped every pair: a drift within a pair hits
  * both alike), steps= pairs after warm= steps of each. ab=self: B is A's twin
  * (the same desc, the same start: both compute the same bits, so every
- * difference between their times is the measurement's); ab=coarse: A with
+ * difference between their times is the measurement's or the two copies'
+ * places in memory; swap=1 allocates B first and steps it first in the
+ * warm-up, where the cells', mirrors' and PPE's arrays are sized); ab=one: A and B are one
+ * solver's steps in turn (no second copy; consecutive steps of the steady
+ * pipe, alike in work, not identical); ab=coarse: A with
  * desc.ppe_coarse = 3 (the two-level PPE), B Jacobi. Per step: wall time,
  * process CPU time (bench_cpu) and the PPE solve phase in CPU time (the
  * solvers' desc.clock is bench_cpu). Rows: the old measure (ratio of the wall
@@ -498,12 +505,14 @@ static int ab_bench(int argc, char **argv)
     int steps = (int)bench_arg_l(argc, argv, "steps", 15);
     int thr = (int)bench_arg_l(argc, argv, "threads", 0);
     double hdx = bench_arg_d(argc, argv, "h_dx", 1.3), (*x0)[3] = NULL;
-    int self = !strcmp(mode, "self"), n, t, k, st = SPH_OK;
+    int self = !strcmp(mode, "self"), one = !strcmp(mode, "one"), n, t, k, st = SPH_OK;
+    int swap = (int)bench_arg_l(argc, argv, "swap", 0);
     static ab_sample sa[256], sb[256];
     sph_mesh tube;
     char cas[96];
+    if (one) self = 1;
     if (!self && strcmp(mode, "coarse")) {
-        fprintf(stderr, "ab=%s: self or coarse\n", mode);
+        fprintf(stderr, "ab=%s: self, one or coarse\n", mode);
         return SPH_ERR_ARG;
     }
     if (!label) label = "";
@@ -512,30 +521,36 @@ static int ab_bench(int argc, char **argv)
     if ((st = sph_mesh_fill_tube(nx * 1e-4, 30e-4, 1e-4, &n, &x0)) != SPH_OK) return st;
     if ((st = sph_mesh_build_tube(nx * 1e-4, 30e-4, 1e-4, &tube)) != SPH_OK) { free(x0); return st; }
     printf("ISPH step, A against B stepped in turn (AB BA ...): the step bench's pipe, %d layers, n = %d, "
-           "%d pairs after %d warm-up steps each; A %s, B Jacobi; %s\n", nx, n, steps, warm,
-           self ? "Jacobi (B's twin: the same bits)" : "two-level PPE (ppe_coarse 3)", label);
+           "%d pairs after %d warm-up steps each; A %s, B Jacobi%s; %s\n", nx, n, steps, warm,
+           one ? "Jacobi (A and B: one solver's steps in turn)" : self ? "Jacobi (B's twin: the same bits)"
+           : "two-level PPE (ppe_coarse 3)", swap ? " (B allocated first)" : "", label);
     bench_header();
     for (t = thr ? thr : 1; t <= (thr ? thr : 2) && st == SPH_OK; t++) {
-        sph_isph A, B;
+        sph_isph A, B, *sA = &A, *sB = one ? &A : &B;
         double wa[256], wb[256], ca[256], cb[256], pa[256], pb[256], ia[256], ib[256], cw[256];
         const char *lb = *label ? label : "";
         bench_set_threads(t);
-        if ((st = ab_pipe(&A, &tube, (const double (*)[3])x0, n, nx, hdx, self ? 0 : 3)) != SPH_OK) break;
-        if ((st = ab_pipe(&B, &tube, (const double (*)[3])x0, n, nx, hdx, 0)) != SPH_OK) {
+        memset(&B, 0, sizeof B);
+        if (swap && !one && (st = ab_pipe(&B, &tube, (const double (*)[3])x0, n, nx, hdx, 0)) != SPH_OK) break;
+        if ((st = ab_pipe(&A, &tube, (const double (*)[3])x0, n, nx, hdx, self ? 0 : 3)) != SPH_OK) {
+            if (swap && !one) sph_isph_free(&B);
+            break;
+        }
+        if (!swap && !one && (st = ab_pipe(&B, &tube, (const double (*)[3])x0, n, nx, hdx, 0)) != SPH_OK) {
             sph_isph_free(&A);
             break;
         }
-        for (k = 0; k < warm && st == SPH_OK; k++)
-            if ((st = ab_step(&A, NULL)) == SPH_OK) st = ab_step(&B, NULL);
+        for (k = 0; k < warm && st == SPH_OK; k++) /* swap: B first here too (its lazily sized arrays) */
+            if ((st = ab_step(swap ? sB : sA, NULL)) == SPH_OK && !one) st = ab_step(swap ? sA : sB, NULL);
         for (k = 0; k < steps && st == SPH_OK; k++) {
-            if (k % 2 == 0) { if ((st = ab_step(&A, &sa[k])) == SPH_OK) st = ab_step(&B, &sb[k]); }
-            else if ((st = ab_step(&B, &sb[k])) == SPH_OK) st = ab_step(&A, &sa[k]);
+            if (k % 2 == 0) { if ((st = ab_step(sA, &sa[k])) == SPH_OK) st = ab_step(sB, &sb[k]); }
+            else if ((st = ab_step(sB, &sb[k])) == SPH_OK) st = ab_step(sA, &sa[k]);
         }
-        if (st == SPH_OK && self && (memcmp(A.x, B.x, (size_t)n * sizeof *A.x) ||
-                                     memcmp(A.psi, B.psi, (size_t)n * sizeof *A.psi)))
+        if (st == SPH_OK && self && !one && (memcmp(A.x, B.x, (size_t)n * sizeof *A.x) ||
+                                             memcmp(A.psi, B.psi, (size_t)n * sizeof *A.psi)))
             fprintf(stderr, "ab: the twins differ (x or psi): not the same work\n");
         sph_isph_free(&A);
-        sph_isph_free(&B);
+        if (!one) sph_isph_free(&B);
         if (st != SPH_OK) break;
         for (k = 0; k < steps; k++) {
             wa[k] = sa[k].wall, wb[k] = sb[k].wall, ca[k] = sa[k].cpu, cb[k] = sb[k].cpu;

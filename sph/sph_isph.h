@@ -259,9 +259,10 @@ typedef struct sph_isph_desc {
     double ppe_coarse;    /* [h] sph_ppe_desc.coarse: the PPE's two-level
                              preconditioner, aggregates of this side (0 or
                              < 0: Jacobi alone, the default; 3: measured
-                             0.77x the wall time of the pipe tracer's flow,
-                             doc/ppe_perf.md, its answer not yet shown the
-                             same) */
+                             0.77x the wall time of the pipe tracer's flow
+                             and 0.18x the CPU time of the 2D step's base
+                             flow, its figures moved no more than by the
+                             tolerance, doc/ppe_perf.md sections 4, 6) */
     double u_blowup;      /* [m/s] Umax above this stops the run (0: none) */
     int mirror_cap;       /* mirrors the arrays can hold (0: n) */
     int step_ref;         /* 1: the step as before doc/perf.md section 5
