@@ -40,7 +40,11 @@
  * its perimeter / h nodes (a multiple of 4, at least 8: the tip's last
  * ring has 8, so no particle near the apex sees a fan of many near-
  * coplanar triangles, each of which would make a mirror), the bands
- * between rings zipped by angle; the opening a set of concentric rings
+ * between rings zipped by angle, then every ridge between two zipped
+ * triangles (an edge that bulges into the fluid: a particle over it has
+ * no mirror from either face, sph_mirror.h) swapped for the quad's other
+ * diagonal (sph__laa_band; the tip's convex cap is then ridge-free at
+ * every phase, tests/test_mesh_laa.c); the opening a set of concentric rings
  * (of the ostium's count) and a centre node. Node order as
  * Appendix A writes it: the opening's nodes first (its rim included), then
  * every other node, so the wall files list nodes L.first .. nn - 1.
@@ -58,13 +62,16 @@
  * expansion at mid-cycle (Figure 67); a_max makes the appendage's volume
  * fall by volume_drop (0.6, thesis 5.2.2) of its largest. Atrial
  * fibrillation: the wall at rest (a = 0). desc.min_scale g_min > 0 floors
- * the factor, max(1 - a f_i, g_min): the distal sections stop at g_min of
- * their rest size (without it the tip's reach 24 %, one or two particles
- * across at dx = 1 mm) and a_max grows to keep the drop, above 1 if need
- * be (searched in [0, 4]; the floor keeps every g > 0, so no section
- * inverts; without a floor a_max <= 1): g_min 0.4: a_max 0.8142; 0.55
- * (examples/laa.c's default: the tip's section 4.4 x 3.3 mm across at its
- * smallest) 1.3004, every section from s = 6 mm on reaching g_min before
+ * the factor, max(1 - a f_i, g_min), rounded over desc.floor_width w
+ * (0.2: a parabola where |1 - a f_i - g_min| < w; the sharp max's kink in
+ * s is a ridge of the wall, up to 37 deg at h = 1 mm, 17 rounded): the
+ * distal sections stop at g_min of their rest size (without it the tip's
+ * reach 24 %, one or two particles across at dx = 1 mm) and a_max grows
+ * to keep the drop, above 1 if need be (searched in [0, 4]; the floor
+ * keeps every g > 0, so no section inverts; without a floor a_max <= 1):
+ * g_min 0.4: a_max 0.8368 (0.8142 sharp); 0.55 (examples/laa.c's default:
+ * the tip's section 4.4 x 3.3 mm across at its smallest) 1.3732 (1.3004
+ * sharp), every section from s = 6 mm on reaching g_min before
  * the most contracted instant and resting there until the relaxation
  * takes it back above; 0.65 cannot take 60 % off (55.7 % at a = 4).
  *
@@ -79,7 +86,8 @@
  * MODEL.md section 7.
  *
  * History: 2026-12 first version; 2026-12 desc.min_scale; 2026-12 a_max above 1
- * with a floor.
+ * with a floor; 2026-12 ridges swapped out of the zipped bands
+ * (desc.naive_zipper keeps them), the floor rounded (desc.floor_width).
  */
 #ifndef SPH_MESH_LAA_H
 #define SPH_MESH_LAA_H
@@ -103,6 +111,12 @@ typedef struct sph_laa_desc {
     double volume_drop;  /* [-] sinus: fall of the appendage's volume (0: 0.6) */
     double min_scale;    /* [-] sinus: floor on a section's scale 1 - a f (0: none;
                             the tip otherwise shrinks to 24 % of its rest size) */
+    double floor_width;  /* [-] the floor's rounding w: 1 - a f within w of
+                            min_scale blends into it (0: 0.2; < 0: the sharp
+                            max, whose kink is a ridge of up to 37 deg) */
+    int naive_zipper;    /* 1: the bands zipped by angle alone, with the ridges
+                            that leaves (the naive variant, for
+                            tests/test_mesh_laa.c; 0: ridges swapped out) */
 } sph_laa_desc;
 
 typedef struct sph_laa {
@@ -166,26 +180,72 @@ static inline int sph__laa_ring(sph_laa *L, const double p[3], const double t[3]
     return first;
 }
 
-/* The band between ring r0 (n0 nodes) and the next ring r1 (n1 nodes),
- * both starting at angle 0: a zipper that advances on the ring whose next
- * node comes first in angle (n0 + n1 triangles; with n0 = n1 two per
- * quad). */
-static inline int sph__laa_band(sph_mesh *m, int r0, int n0, int r1, int n1, int region)
+/* Is the edge q-r shared by triangles (p, q, r) and (q, r, s) a ridge seen
+ * from c (a point inside the wall: the bands' centre-line)? It is when s
+ * lies beyond the plane of p, q, r from c (the wall bulges into the
+ * fluid there); 1e-9 of the edge's scale squared keeps coplanar pairs. */
+static inline int sph__laa_ridge(const double *p, const double *q, const double *r, const double *s,
+                                 const double *c)
 {
-    int i = 0, j = 0;
-    while (i < n0 || j < n1) {
+    double u[3], v[3], nn[3], ds = 0, dc = 0, l2 = 0;
+    int k;
+    for (k = 0; k < 3; k++) u[k] = q[k] - p[k], v[k] = r[k] - p[k], l2 += u[k] * u[k] + v[k] * v[k];
+    nn[0] = u[1] * v[2] - u[2] * v[1]; nn[1] = u[2] * v[0] - u[0] * v[2]; nn[2] = u[0] * v[1] - u[1] * v[0];
+    for (k = 0; k < 3; k++) ds += nn[k] * (s[k] - q[k]), dc += nn[k] * (c[k] - q[k]);
+    return (dc > 0 ? ds : -ds) < -1e-9 * l2 * sqrt(l2);
+}
+
+/* The band between ring r0 (n0 nodes) and the next ring r1 (n1 nodes),
+ * both starting at angle 0: a zipper, n0 + n1 triangles, each a move on
+ * one ring (mv 1: r0's next node, 0: r1's). First the move whose next
+ * node comes first in angle (with n0 = n1 two per quad); then, where two
+ * moves on different rings meet at a ridge (the edge they share bulges
+ * into the fluid, seen from the rings' centres), the two are swapped: the
+ * quad's other diagonal, which the same test sees as a valley. Each swap
+ * adds volume, so the sweeps end; the first edge (node 0 to node 0) stays.
+ * Why: the angle rule alone left ridges of up to 4.7 deg on the tip's
+ * convex cap (rings of 12 and 8 nodes) and, at such a ridge, a particle
+ * whose foot point falls in neither triangle has no mirror from them
+ * (sph_mirror.h: convex edges) and nothing holds it off the wall there:
+ * the sinus run lost a particle through one at t = 1.66 s (doc/laa.md). */
+static inline int sph__laa_band(sph_laa *L, int r0, int n0, int r1, int n1, int region)
+{
+    sph_mesh *m = &L->mesh;
+    unsigned char *mv = (unsigned char *)malloc((size_t)(n0 + n1));
+    double c[3];
+    int i = 0, j = 0, k, sweep, changed = 1;
+    if (!mv) return SPH_ERR_NOMEM;
+    for (k = 0; k < 3; k++) c[k] = 0.5 * (L->c[r0][k] + L->c[r1][k]);
+    for (k = 0; k < n0 + n1; k++) {
+        mv[k] = j == n1 || (i < n0 && (double)(i + 1) / n0 <= (double)(j + 1) / n1);
+        if (mv[k]) i++; else j++;
+    }
+    for (sweep = 0; changed && sweep < 4 * (n0 + n1); sweep++)
+        for (changed = 0, i = j = k = 0; k + 1 < n0 + n1; k++) {
+            /* moves k, k + 1 from (i, j): (1, 0) share r0 + i + 1 - r1 + j, (0, 1) r0 + i - r1 + j + 1 */
+            const double *a0 = m->x[r0 + i % n0], *a1 = m->x[r0 + (i + 1) % n0];
+            const double *b0 = m->x[r1 + j % n1], *b1 = m->x[r1 + (j + 1) % n1];
+            if (mv[k] != mv[k + 1] && !L->d.naive_zipper &&
+                (mv[k] ? sph__laa_ridge(a0, a1, b0, b1, c) : sph__laa_ridge(b0, a0, b1, a1, c))) {
+                mv[k] = (unsigned char)!mv[k], mv[k + 1] = (unsigned char)!mv[k + 1];
+                changed = 1;
+            }
+            if (mv[k]) i++; else j++;
+        }
+    for (i = j = k = 0; k < n0 + n1; k++) {
         int t;
-        if (j == n1 || (i < n0 && (double)(i + 1) / n0 <= (double)(j + 1) / n1)) {
-            t = sph_mesh_add_tri(m, r0 + i, r0 + (i + 1) % n0, r1 + j % n1, SPH_MESH_ADHERENCE,
-                                 NULL, region);
+        if (mv[k]) {
+            t = sph_mesh_add_tri(m, r0 + i, r0 + (i + 1) % n0, r1 + j % n1, SPH_MESH_ADHERENCE, NULL,
+                                 region);
             i++;
         } else {
-            t = sph_mesh_add_tri(m, r0 + i % n0, r1 + (j + 1) % n1, r1 + j, SPH_MESH_ADHERENCE,
-                                 NULL, region);
+            t = sph_mesh_add_tri(m, r0 + i % n0, r1 + (j + 1) % n1, r1 + j, SPH_MESH_ADHERENCE, NULL,
+                                 region);
             j++;
         }
-        if (t < 0) return SPH_ERR_NOMEM;
+        if (t < 0) { free(mv); return SPH_ERR_NOMEM; }
     }
+    free(mv);
     return SPH_OK;
 }
 
@@ -203,9 +263,14 @@ static inline int sph__laa_count(double a, double b, double h)
 static inline void sph_laa_shape(const sph_laa *L, double a, double (*x)[3])
 {
     int i, k;
+    double gm = L->d.min_scale, w = L->d.floor_width;
     for (i = 0; i < L->mesh.nn; i++) {
         double g = 1 - a * L->f[i];
-        if (g < L->d.min_scale) g = L->d.min_scale; /* (a floor below 1: the rest shape keeps g = 1) */
+        /* max(g, gm), rounded over |g - gm| < w (C1: a parabola meeting both
+         * with their slopes), so that the sections stop at the floor without
+         * a kink in s; the rest shape (g = 1 >= gm + w) keeps g = 1 */
+        if (w > 0 && gm > 0 && g < gm + w) g = g <= gm - w ? gm : gm + (g - gm + w) * (g - gm + w) / (4 * w);
+        else if (g < gm) g = gm;
         for (k = 0; k < 3; k++) x[i][k] = L->c[i][k] + g * (L->mesh.x[i][k] - L->c[i][k]);
     }
 }
@@ -242,6 +307,7 @@ static inline int sph_laa_build(const sph_laa_desc *desc, sph_laa *L, sph_error 
     if (!(d.bend_radius > 0)) d.bend_radius = 8e-3;
     if (!(d.stub > 0)) d.stub = 5e-3;
     if (!(d.volume_drop > 0)) d.volume_drop = 0.6;
+    if (d.floor_width == 0) d.floor_width = 0.2;
     L->d = d;
     L->cap = 0.5 * (d.tip_a + d.tip_b);
     ltube = d.length - L->cap;
@@ -251,7 +317,7 @@ static inline int sph_laa_build(const sph_laa_desc *desc, sph_laa *L, sph_error 
         if (!(d.h > 0) || !isfinite(d.h) || d.h > d.ostium_b || !(ltube > 0) || s1 < 0 ||
             s1 + th * d.bend_radius > ltube || d.bend_radius <= bmax * (1 + 1e-9) ||
             d.bend_deg >= 180 || d.volume_drop >= 1 || d.tip_a > d.ostium_a ||
-            !(d.min_scale >= 0 && d.min_scale < 1) ||
+            !(d.min_scale >= 0 && d.min_scale < 1) || !(d.floor_width < 1 - d.min_scale) ||
             d.tip_b > d.ostium_b)
             return sph_error_set(e, SPH_ERR_ARG, -1, "laa: bad desc (h %g m, the bend from "
                                  "s = %g to %g m of a %g m tube, radius %g m against the "
@@ -324,7 +390,7 @@ static inline int sph_laa_build(const sph_laa_desc *desc, sph_laa *L, sph_error 
         n1 = sph__laa_count(a, b, d.h);
         r0 = sph__laa_ring(L, p, t, a, b, n1, s, f, p);
         if (r0 < 0) { st = r0; goto fail; }
-        st = sph__laa_band(&L->mesh, prev, nprev, r0, n1,
+        st = sph__laa_band(L, prev, nprev, r0, n1,
                            s <= 0 ? SPH_MESH_REGION_WALL : SPH_MESH_REGION_SAC);
         if (st) goto fail;
         prev = r0; nprev = n1;
@@ -339,7 +405,7 @@ static inline int sph_laa_build(const sph_laa_desc *desc, sph_laa *L, sph_error 
         for (k = 0; k < 3; k++) q[k] = p[k] + L->cap * sin(ph) * t[k];
         r0 = sph__laa_ring(L, q, t, d.tip_a * cos(ph), d.tip_b * cos(ph), n1, ltube, 1, p);
         if (r0 < 0) { st = r0; goto fail; }
-        st = sph__laa_band(&L->mesh, prev, nprev, r0, n1, SPH_MESH_REGION_SAC);
+        st = sph__laa_band(L, prev, nprev, r0, n1, SPH_MESH_REGION_SAC);
         if (st) goto fail;
         prev = r0; nprev = n1;
     }

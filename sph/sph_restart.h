@@ -773,7 +773,7 @@ static inline int sph__restart_fit(sph_ckpt_reader *r, const char *fmt, long a, 
 }
 
 /* The checkpoint's values that index arrays: new_of_old in [-1, n), the
- * seeds on inlet ports. */
+ * seeds on inlet ports (and on pressure outlets with backflow). */
 static inline int sph__restart_check_index(sph_ckpt_reader *r, const sph_isph *s,
                                            const sph__restart_isph *q)
 {
@@ -788,9 +788,10 @@ static inline int sph__restart_check_index(sph_ckpt_reader *r, const sph_isph *s
                                "range", k, (long)v[k]);
     if (st == SPH_OK && s->open) st = sph_ckpt_read(r, q->nseed_rec, v);
     for (k = 0; st == SPH_OK && s->open && k < q->nseed; k++)
-        if (v[k] < 0 || v[k] >= s->op.nport || s->op.port[v[k]].cond != SPH_MESH_INLET)
+        if (v[k] < 0 || v[k] >= s->op.nport || (s->op.port[v[k]].cond != SPH_MESH_INLET &&
+            !(s->op.port[v[k]].cond == SPH_MESH_PRESSURE && s->op.d.backflow)))
             st = sph_error_set(&r->err, SPH_ERR_PARSE, -1, "restart: seed %ld on port %ld, not "
-                               "an inlet", k, (long)v[k]);
+                               "an inlet (nor an outlet with backflow)", k, (long)v[k]);
     free(v);
     return st;
 }

@@ -1,7 +1,7 @@
 /* sph_stasis.h - stasis measures of a cavity (the left atrial appendage,
  * thesis 5.2): the wall area where the shear rate stays low through a
  * cycle, a tracer's residual fraction (washout), the mean speed in a
- * region.
+ * region, a thrombus's share of it.
  *
  * Needs sph_mesh.h and sph_status.h beside it (layer 2); libc and libm.
  *
@@ -41,13 +41,15 @@
  * all space): the appendage beyond its ostium's plane.
  * sph_stasis_sum: the sum of a per-particle value there (a tracer's
  * residual amount: residual fraction = sum now / sum at the start);
- * sph_stasis_mean_speed: the mean |u| over the particles there.
+ * sph_stasis_mean_speed: the mean |u| over the particles there;
+ * sph_stasis_flagged: the share of flagged particles there (occlusion),
+ * their distance from a point (mean, largest), a column's mean and max.
  *
  * Units SI. Memory: sph_stasis_wall_init allocates per triangle and per
  * cell arrays; sph_stasis_wall_free releases them. No globals, no output.
  * Errors: SPH_ERR_ARG (no triangle in the region), SPH_ERR_NOMEM.
  *
- * History: 2026-12 first version (issue 17).
+ * History: 2026-12 first version (issue 17); 2026-12 sph_stasis_flagged.
  */
 #ifndef SPH_STASIS_H
 #define SPH_STASIS_H
@@ -227,6 +229,37 @@ static inline double sph_stasis_mean_speed(int n, const double (*x)[3], const do
             k++;
         }
     return k ? s / k : 0.0;
+}
+
+/* Over the particles on the plane's positive side (NULL: all): f[0] the
+ * share of them flagged (a thrombus's occlusion: solid particles over the
+ * appendage's), f[1], f[2] the flagged ones' mean and largest distance
+ * from the point p [m] (where a clot sits and which way it grows: p the
+ * apex), f[3], f[4] the mean and largest of c[i * stride] (c NULL: 0; a
+ * species' column). All 0 where nothing is counted. */
+static inline void sph_stasis_flagged(int n, const double (*x)[3], const unsigned char *flag,
+                                      const double *c, int stride, const double *plane,
+                                      const double p[3], double f[5])
+{
+    int i, k = 0, kf = 0;
+    f[0] = f[1] = f[2] = f[3] = f[4] = 0;
+    for (i = 0; i < n; i++) {
+        if (!sph__stasis_side(plane, x[i])) continue;
+        if (c) {
+            double v = c[(size_t)i * stride];
+            f[3] += v;
+            if (!k || v > f[4]) f[4] = v;
+        }
+        k++;
+        if (flag && flag[i]) {
+            double d = sqrt((x[i][0] - p[0]) * (x[i][0] - p[0]) + (x[i][1] - p[1]) * (x[i][1] - p[1]) +
+                            (x[i][2] - p[2]) * (x[i][2] - p[2]));
+            f[1] += d, f[2] = d > f[2] ? d : f[2];
+            kf++;
+        }
+    }
+    if (k) f[0] = (double)kf / k, f[3] /= k;
+    if (kf) f[1] /= kf;
 }
 
 #endif /* SPH_STASIS_H */

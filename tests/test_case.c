@@ -145,7 +145,8 @@ static const bad_line BAD[] = {
     {"bfs", "ramp=-1", "ramp"}, {"bfs", "dim=2 amp_dist=0.01", "amp_dist"}, {"bfs", "dx=1e-4 max_n=1e5", "dx"},
     {"laa", "rhythm=af", "rhythm"}, {"laa", "dx=1e-5", "dx"}, {"laa", "dx=2e-4 max_n=1e5", "dx"},
     {"laa", "nfiles=1", "nfiles"}, {"laa", "cycle=0", "cycle"}, {"laa", "alpha=-1", "alpha"},
-    {"laa", "drop=0.95", "drop"}, {"laa", "backflow=2", "backflow"},
+    {"laa", "drop=0.95", "drop"}, {"laa", "thrombus=1", "thrombus"}, /* with sinus */
+    {"laa", "rhythm=fibrillation thrombus=1 phi=0", "phi"},
     {"aneurysm", "sac=medium", "sac"}, {"aneurysm", "dx=1e-3", "dx"}, /* 5.2 across D, under 8 */
     {"aneurysm", "sac=giant diverter=1", "diverter"}, {"aneurysm", "th0=1e-9", "th0"}, /* giant's rows */
     {"aneurysm", "amp_a=10", "amp_a"}, {"aneurysm", "ssr_t=5", "ssr_t"}, {"aneurysm", "amp_n=1", "amp_n"},

@@ -16,6 +16,14 @@
  *     dx = 0.4 mm passes), played at t = T / 2: the relaxed shape; at 0:
  *     the most contracted, the mesh volume there against the stub + the
  *     contracted appendage.
+ *   - no ridge on the tip's cap: over the 40 shapes of a cycle (floor
+ *     0.55 and none), no edge of the cap bulges into the fluid (the
+ *     opposite vertex of one triangle behind the other's plane), and a
+ *     point a quarter h off each cap edge, along the mean of its two
+ *     normals, lies over some triangle (it would get a mirror,
+ *     sph_mirror.h); the naive zipper (desc.naive_zipper: the bands by
+ *     angle alone) fails both (its ridges of up to 4.7 deg at h = 1 mm:
+ *     a particle there has no mirror from either face).
  * Writes under out/test/laa/<pid>/.
  */
 #include <sys/stat.h>
@@ -144,6 +152,99 @@ static void figures(double h)
     sph_laa_free(&L);
 }
 
+
+typedef struct { int a, b, t; } edge_t;
+static int edge_cmp(const void *p, const void *q)
+{
+    const edge_t *x = (const edge_t *)p, *y = (const edge_t *)q;
+    return x->a != y->a ? (x->a > y->a) - (x->a < y->a) : (x->b > y->b) - (x->b < y->b);
+}
+
+/* Over the 40 shapes of a cycle: the cap's ridges (count over the shapes,
+ * largest angle between the two normals [deg]) and its edges whose off-
+ * edge point lies over no triangle; the ridges elsewhere (reported). */
+static void ridge_count(const sph_laa *L, int *n_cap, double *ang_cap, int *n_gap, int *n_tube,
+                        double *ang_tube)
+{
+    sph_mesh m = L->mesh;
+    int ne = 3 * m.nt, k, t, q, ph;
+    edge_t *E = (edge_t *)malloc((size_t)ne * sizeof *E);
+    double smax = 0;
+    for (k = 0; k < m.nn; k++) if (L->s[k] > smax) smax = L->s[k];
+    m.x = (double (*)[3])malloc((size_t)m.nn * sizeof *m.x);
+    m.plane = (double (*)[4])malloc((size_t)m.nt * sizeof *m.plane);
+    m.area = (double *)malloc((size_t)m.nt * sizeof *m.area);
+    m.vel = NULL;
+    for (t = 0; t < m.nt; t++)
+        for (k = 0; k < 3; k++) {
+            int a = m.tri[t][k], b = m.tri[t][(k + 1) % 3];
+            E[3 * t + k].a = a < b ? a : b; E[3 * t + k].b = a < b ? b : a; E[3 * t + k].t = t;
+        }
+    qsort(E, (size_t)ne, sizeof *E, edge_cmp);
+    *n_cap = *n_gap = *n_tube = 0; *ang_cap = *ang_tube = 0;
+    for (ph = 0; ph < 40; ph++) {
+        sph_laa_shape(L, sph_laa_contraction(L, ph * 0.86 / 40, 0.86), m.x);
+        sph_mesh_update(&m);
+        for (q = 0; q + 1 < ne; q++) {
+            const edge_t *e1 = &E[q], *e2 = &E[q + 1];
+            int t1 = e1->t, t2 = e2->t, opp = -1, cap = 1, over = 0;
+            double dd, c, ang, pt[3], nm[3], len = 0;
+            if (e1->a != e2->a || e1->b != e2->b) continue;
+            for (k = 0; k < 3; k++) {
+                int v = m.tri[t2][k];
+                if (v != e1->a && v != e1->b) opp = v;
+                cap &= L->s[m.tri[t1][k]] >= smax * (1 - 1e-12) && L->s[v] >= smax * (1 - 1e-12);
+            }
+            dd = m.plane[t1][0] * m.x[opp][0] + m.plane[t1][1] * m.x[opp][1] +
+                 m.plane[t1][2] * m.x[opp][2] + m.plane[t1][3];
+            c = m.plane[t1][0] * m.plane[t2][0] + m.plane[t1][1] * m.plane[t2][1] +
+                m.plane[t1][2] * m.plane[t2][2];
+            ang = acos(c > 1 ? 1 : c) * 180 / SPH_MESH_PI;
+            if (dd < -1e-9 * L->d.h) {
+                if (cap) { (*n_cap)++; if (ang > *ang_cap) *ang_cap = ang; }
+                else { (*n_tube)++; if (ang > *ang_tube) *ang_tube = ang; }
+            }
+            if (!cap) continue;
+            for (k = 0; k < 3; k++) nm[k] = m.plane[t1][k] + m.plane[t2][k], len += nm[k] * nm[k];
+            for (k = 0; k < 3; k++)
+                pt[k] = 0.5 * (m.x[e1->a][k] + m.x[e1->b][k]) + 0.25 * L->d.h * nm[k] / sqrt(len);
+            for (t = 0; t < m.nt && !over; t++) { /* the cap's triangles (and the band below) */
+                double xi[3], d; int in;
+                if (L->s[m.tri[t][0]] < smax - 2 * L->d.h) continue;
+                d = sph_mesh_foot(&m, t, pt, xi, &in);
+                over = in && d >= 0 && d < 2.82 * L->d.h;
+            }
+            *n_gap += !over;
+        }
+    }
+    free(E); free(m.x); free(m.plane); free(m.area);
+}
+
+static void ridges(double h)
+{
+    int naive, fl;
+    for (fl = 0; fl < 2; fl++)
+        for (naive = 1; naive >= 0; naive--) {
+            sph_laa_desc d;
+            sph_laa L;
+            sph_error e;
+            int nc, ng, nt, st;
+            double ac, at;
+            memset(&d, 0, sizeof d);
+            d.h = h; d.min_scale = fl ? 0.55 : 0; d.naive_zipper = naive;
+            st = sph_laa_build(&d, &L, &e);
+            CHECK_EQ_INT(st, SPH_OK);
+            if (st) { printf("  %s\n", e.msg); continue; }
+            ridge_count(&L, &nc, &ac, &ng, &nt, &at);
+            printf("  h %.1f mm, floor %.2f, %-12s cap: %3d ridges (largest %.1f deg), %3d edges with "
+                   "no triangle under; elsewhere %d ridges (largest %.1f deg); 40 shapes\n", h * 1e3,
+                   d.min_scale, naive ? "naive zipper" : "ridges out", nc, ac, ng, nt, at);
+            if (naive) { CHECK(nc > 0); CHECK(ng > 0); }
+            else { CHECK_EQ_INT(nc, 0); CHECK_EQ_INT(ng, 0); }
+            sph_laa_free(&L);
+        }
+}
+
 static void files(void)
 {
     char dir[128], path[200];
@@ -255,5 +356,7 @@ int main(void)
     figures(0.5e-3);
     files();
     floor_scale();
+    ridges(1e-3);
+    ridges(0.5e-3);
     return CHECK_DONE();
 }

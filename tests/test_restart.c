@@ -25,6 +25,8 @@
  *     a checkpoint with a record missing, one of the wrong size, or of a
  *     case with other attached arrays is refused and leaves the solver
  *     untouched;
+ *     the same channel with backflow at its outlet (its seeds on the
+ *     pressure port, sph_open.h): restarted bit for bit;
  *   - the thrombus model: a periodic 2D channel with an injured wall,
  *     species on, a block of particles marked solid at the start (bonds
  *     and wall anchors form); the same N / k comparison of the solver, the
@@ -244,6 +246,8 @@ typedef struct run {
     double (*c)[2]; /* attached: two species */
 } run;
 
+static int backflow_on; /* run_init: the outlet takes inflow too (sph_open.h backflow) */
+
 static int run_init(run *R)
 {
     sph_isph_desc d;
@@ -254,6 +258,7 @@ static int run_init(run *R)
     memset(&d, 0, sizeof d);
     d.dim = 2; d.dx = dx; d.nu = NU; d.mesh2d = &R->w;
     d.open.u_mean = U; d.open.profile = SPH_OPEN_PARABOLIC; d.open.ramp = 0.02;
+    d.open.backflow = backflow_on;
     st = sph_isph_init(&R->s, &d, NX * NY);
     if (st != SPH_OK) return st;
     R->c = (double (*)[2])calloc((size_t)R->s.n_max, sizeof *R->c);
@@ -422,6 +427,29 @@ static void solver(void)
     printf("  restart at step %d of %d bit-identical: %s; without psi's warm start: %s; without "
            "lap_old: %s\n", K, N, v ? "yes" : "NO", same_psi ? "yes" : "no", same_lap ? "yes" : "no");
     CHECK(!same_psi && !same_lap);
+    {   /* backflow at the outlet: its seeds (on the pressure port) are saved and taken back */
+        run D, E;
+        int nin = 0, k;
+        backflow_on = 1;
+        CHECK(run_init(&D) == SPH_OK && run_steps(&D, N) == SPH_OK);
+        CHECK_EQ_INT(run_init(&E), SPH_OK);
+        CHECK_EQ_INT(run_steps(&E, K), SPH_OK);
+        for (k = 0; k < E.s.op.nseed; k++) nin += E.s.op.port[E.s.op.seed_port[k]].cond == SPH_MESH_INLET;
+        CHECK(E.s.op.nseed > nin); /* seeds on the outlet too */
+        CHECK_EQ_INT(sph_restart_save_isph(p, &E.s, &err), SPH_OK);
+        run_free(&E);
+        CHECK_EQ_INT(run_init(&E), SPH_OK);
+        st = sph_restart_load_isph(p, &E.s, &err);
+        if (st != SPH_OK) printf("  %s\n", err.msg);
+        CHECK_EQ_INT(st, SPH_OK);
+        CHECK_EQ_INT(run_steps(&E, N - K), SPH_OK);
+        v = same_isph(&D.s, &E.s);
+        CHECK(v);
+        printf("  backflow: %d seeds (%d on the outlet), %ld back in; restart bit-identical: %s\n",
+               E.s.op.nseed, E.s.op.nseed - nin, E.s.op.inserted_back, v ? "yes" : "NO");
+        run_free(&D), run_free(&E);
+        backflow_on = 0;
+    }
     /* the last good state: a snapshot in memory before every step; step
      * J + 1 blows up (u_blowup set below Umax), the snapshot of step J is
      * written, and a run from it is the uninterrupted one */

@@ -13,7 +13,11 @@
  * one region only), a triangle beyond reach (unseen), the tracer sum and
  * the mean speed in a half space: u = (U x / LX, 0, 0) over z > LZ / 2 has
  * mean |u| U / 2 exactly on the symmetric lattice, and a tracer of 1 on
- * the particles with x < LX / 4 sums to a quarter of them.
+ * the particles with x < LX / 4 sums to a quarter of them; flagged where
+ * that tracer is 1, their share of z > LZ / 2 is 1/4 and their farthest
+ * from the origin the corner particle's; with c = x (stride 3) its mean
+ * there LX / 2 and its max LX - dx / 2; two flagged particles at known
+ * distances give the mean distance.
  */
 #include "sph/sph_mesh_build.h"
 #include "sph/sph_stasis.h"
@@ -105,6 +109,30 @@ int main(void)
     printf("  mean speed %.6g m/s (exact %.6g), tracer %.0f of %d\n",
            sph_stasis_mean_speed(n, (const double (*)[3])x, (const double (*)[3])u, plane), U / 2,
            sph_stasis_sum(n, (const double (*)[3])x, c, NULL), n);
+    {
+        unsigned char *fl = (unsigned char *)malloc((size_t)n), two[3] = {1, 1, 0};
+        double f[5], o[3] = {0, 0, 0}, y[3][3] = {{1e-3, 0, 1e-3}, {0, 2e-3, 1e-3}, {0, 0, -1e-3}};
+        double far = sqrt(pow(LX / 4 - dx / 2, 2) + pow(LY - dx / 2, 2) + pow(LZ - dx / 2, 2));
+        for (i = 0; i < n; i++) fl[i] = c[i] > 0;
+        sph_stasis_flagged(n, (const double (*)[3])x, fl, x[0], 3, plane, o, f);
+        printf("  flagged: share %.6f (1/4), farthest %.6g m (%.6g), x mean %.6g (%.6g) max %.6g (%.6g)\n",
+               f[0], f[2], far, f[3], LX / 2, f[4], LX - dx / 2);
+        CHECK_NEAR(f[0], 0.25, 1e-15);
+        CHECK_NEAR(f[2], far, 1e-15);
+        CHECK_NEAR(f[3], LX / 2, 1e-15);
+        CHECK_NEAR(f[4], LX - dx / 2, 1e-15);
+        sph_stasis_flagged(3, (const double (*)[3])y, two, NULL, 1, plane + 0 * 4, o, f); /* z > LZ / 2 */
+        CHECK_NEAR(f[0], 0.0, 0); /* none above 1 mm */
+        plane[3] = 0;                                    /* z > 0: the two */
+        sph_stasis_flagged(3, (const double (*)[3])y, two, NULL, 1, plane, o, f);
+        CHECK_NEAR(f[0], 1.0, 1e-15);
+        CHECK_NEAR(f[1], (sqrt(2.0) + sqrt(5.0)) / 2 * 1e-3, 1e-18);
+        CHECK_NEAR(f[2], sqrt(5.0) * 1e-3, 1e-18);
+        sph_stasis_flagged(3, (const double (*)[3])y, two, NULL, 1, NULL, o, f); /* all space: 2 of 3 */
+        CHECK_NEAR(f[0], 2.0 / 3, 1e-15);
+        CHECK(f[3] == 0 && f[4] == 0);
+        free(fl);
+    }
     sph_mesh_free(&m);
     free(x); free(u); free(ssr); free(c);
     return CHECK_DONE();
