@@ -75,7 +75,7 @@ int main(int argc, char **argv)
         st = sph_stasis_wall_init(&w, &r.mesh, -1); /* a user's mesh without the tag: every wall */
     if (st != SPH_OK && e.msg[0]) fprintf(stderr, "\n%s\n", e.msg);
     if (sph_case_phase_end(&cs, st, "geometry")) return sph_run_end(&r, "no run");
-    d.dim = 3; d.dx = dx; d.nu = mu / d.rho; d.open.backflow = 1; d.u_blowup = 1.0; /* walls: 15 mm/s */
+    d.dim = 3; d.dx = dx; d.nu = mu / d.rho; d.open.backflow = d.mirror_ridges = 1; d.u_blowup = 1.0;
     if (sph_run_init(&r, &s, &d, n0, sph_run_keep(&r, x0))) return sph_run_end(&r, "no run");
     c = (double *)calloc((size_t)s.n_max, sizeof *c), ssr = (double *)calloc((size_t)s.n_max, sizeof *ssr);
     if (!c || !ssr || sph_isph_attach(&s, c, sizeof *c, NULL)) return sph_run_end(&r, "no memory");

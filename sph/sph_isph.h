@@ -179,7 +179,8 @@
  * through wall-free balls (desc.escape_full for the old path); the
  * fluid-only arrays sized by n_max, no lists for the mirrors' rows, the
  * viscous normalisation and the shift's velocity gradient fused into the
- * passes beside them (desc.step_ref for the old path, bit-identical).
+ * passes beside them (desc.step_ref for the old path, bit-identical);
+ * desc.mirror_ridges (sph_mirror.h ridge mirrors).
  */
 #ifndef SPH_ISPH_H
 #define SPH_ISPH_H
@@ -278,6 +279,8 @@ typedef struct sph_isph_desc {
     int mirror_corners;   /* 1: corner images at concave right-angled
                              corners of no-slip walls (sph_mirror.h desc
                              corners); 0: none, the thesis's rule */
+    int mirror_ridges;    /* 1: ridge mirrors (sph_mirror.h desc ridges);
+                             0: none, the thesis's rule */
     double rho;           /* [kg/m^3] density, for p = rho psi (0: 1000) */
     const sph_mesh *mesh;     /* 3D walls, or NULL */
     const sph_mesh2d *mesh2d; /* 2D walls, or NULL */
@@ -455,7 +458,7 @@ static inline int sph__isph_init(sph_isph *s, const sph_isph_desc *d, int n)
         sph_mirror_desc md;
         memset(&md, 0, sizeof md);
         md.h = s->h;
-        md.corners = s->d.mirror_corners;
+        md.corners = s->d.mirror_corners, md.ridges = s->d.mirror_ridges;
         sph_mirror_init(&s->sm);
         st = s->d.mesh ? sph_mirror_setup(&s->sm, &md, s->d.mesh)
                        : sph_mirror_setup2d(&s->sm, &md, s->d.mesh2d);
@@ -1305,7 +1308,7 @@ static inline int sph_isph_walls_moved(sph_isph *s)
     }
     memset(&md, 0, sizeof md);
     md.h = s->h;
-    md.corners = s->d.mirror_corners;
+    md.corners = s->d.mirror_corners, md.ridges = s->d.mirror_ridges;
     st = s->d.mesh ? sph_mirror_setup(&s->sm, &md, s->d.mesh)
                    : sph_mirror_setup2d(&s->sm, &md, s->d.mesh2d);
     if (st != SPH_OK)

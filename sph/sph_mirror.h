@@ -83,6 +83,15 @@
  *   - convex edges and corners (fluid outside the angle, the tip of a
  *     step): a particle whose foot point falls outside every wall gets no
  *     mirror; next to such an edge some mirrors of the two faces overlap.
+ *     desc.ridges = 1 (3D) adds one: when the nearest no-slip wall within
+ *     range (nearest point q on its closed triangle, p on its fluid side)
+ *     made no mirror (q on an edge or vertex where the faces meet at a
+ *     ridge, the wall bulging into the fluid), a mirror at 2 q - p (p
+ *     reflected in q) of that wall's condition. Without it a particle
+ *     over a faceted wall's ridge has no mirror however near it comes,
+ *     and nothing holds it off the wall (doc/laa.md: the appendage's
+ *     escapes; tests/test_mirror_ridge.c). Off by default: the thesis's
+ *     rule.
  *   - coplanar walls (a flat face split into triangles, a straight outline
  *     split into segments): a foot point on a shared edge or vertex lies in
  *     every triangle that touches it (the inside test is closed, tolerance
@@ -175,7 +184,8 @@
  * sph_mirror_error), its count, wall and distance as sm.err_count,
  * sm.err_wall, sm.err_dist; 2026-12 corner images (desc.corners,
  * sm.wall2); 2026-12 sph_mirror_escaped_ball (the escape check of the
- * particles that left their wall-free ball, sm.tested).
+ * particles that left their wall-free ball, sm.tested); 2026-12 ridge
+ * mirrors (desc.ridges).
  */
 #ifndef SPH_MIRROR_H
 #define SPH_MIRROR_H
@@ -228,6 +238,8 @@ typedef struct sph_mirror_desc {
     int corners;         /* 1: corner images at concave right-angled corners
                             of no-slip walls (below); 0: none, the thesis's
                             rule */
+    int ridges;          /* 1: ridge mirrors (3D, below); 0: none, the
+                            thesis's rule */
 } sph_mirror_desc;
 
 /* One wall (triangle or segment) as the set keeps it (copied at setup). */
@@ -260,7 +272,7 @@ typedef struct sph_mirror {
     int tested;         /* particles the last escape check tested in full
                            (sph_mirror_escaped_ball passes the others) */
     /* Setup (read only). */
-    int dim, nwall, inlet_dirichlet, corners;
+    int dim, nwall, inlet_dirichlet, corners, ridges;
     double h, range, tol;
     sph_mirror_wall *w; /* [nwall] */
     int nc[3], ncell;
@@ -375,6 +387,9 @@ static inline int sph__mirror_corner_images(const sph_mirror *sm, int cnt, int *
  * (non-finite p), -2 (more than SPH_MIRROR_MAX_PER_PARTICLE). The one
  * function both passes of generate call, so counting and filling cannot
  * disagree. */
+static inline double sph__mirror_closest(const sph_mirror *sm, const sph_mirror_wall *w,
+                                         const double *p, double *wt, double *qo);
+
 static inline int sph__mirror_find(const sph_mirror *sm, const double *p,
                                    int *wl, double *dl, int (*w2)[2])
 {
@@ -410,6 +425,24 @@ static inline int sph__mirror_find(const sph_mirror *sm, const double *p,
         wl[cnt] = wi; dl[cnt] = d; w2[cnt][0] = w2[cnt][1] = -1; cnt++;
     }
     if (sm->corners && cnt > 1) cnt = sph__mirror_corner_images(sm, cnt, wl, dl, w2);
+    if (sm->ridges && sm->dim == 3) { /* the nearest no-slip wall made none: a ridge */
+        int best = -1, j;
+        double dmin = sm->range * sm->range, wt, q[3], r = 0;
+        for (k = sm->cell_start[c]; k < sm->cell_start[c + 1]; k++) {
+            const sph_mirror_wall *w = &sm->w[sm->cell_wall[k]];
+            double d2 = w->ok ? sph__mirror_closest(sm, w, p, &wt, NULL) : HUGE_VAL;
+            if (d2 < dmin) { dmin = d2; best = sm->cell_wall[k]; }
+        }
+        for (j = 0; j < cnt && best >= 0; j++) if (wl[j] == best) best = -1;
+        if (best >= 0 && sph__mirror_noslip(&sm->w[best])) {
+            sph__mirror_closest(sm, &sm->w[best], p, &wt, q);
+            for (j = 0; j < 3; j++) r += (p[j] - q[j]) * sm->w[best].n[j];
+            if (r > 0 && dmin > 0) { /* on the fluid side of the nearest wall's plane */
+                if (cnt == SPH_MIRROR_MAX_PER_PARTICLE) return -2;
+                wl[cnt] = best; dl[cnt] = sqrt(dmin); w2[cnt][0] = -2; w2[cnt][1] = -1; cnt++;
+            }
+        }
+    }
     return cnt;
 }
 
@@ -579,6 +612,7 @@ static inline int sph__mirror_begin(sph_mirror *sm, const sph_mirror_desc *d,
     sm->tol = d->coplanar_tol > 0 ? d->coplanar_tol : 1e-9;
     sm->inlet_dirichlet = d->inlet_dirichlet != 0;
     sm->corners = d->corners != 0;
+    sm->ridges = d->ridges != 0;
     if (!isfinite(sm->range)) return SPH_ERR_ARG;
     sm->nwall = nwall;
     sm->w = (sph_mirror_wall *)calloc((size_t)nwall + 1, sizeof *sm->w);
@@ -799,6 +833,12 @@ static inline int sph_mirror_generate(sph_mirror *sm, int n_fluid, double (*x)[3
             double *y = x[n_fluid + o + j];
             int a, b;
             for (a = 0; a < 3; a++) y[a] = x[i][a] - 2.0 * dl[j] * nr[a];
+            if (w2[j][0] == -2) { /* a ridge mirror: x reflected in its nearest point q */
+                double q[3], wt;
+                sph__mirror_closest(sm, &sm->w[wl[j]], x[i], &wt, q);
+                for (a = 0; a < 3; a++) y[a] = 2.0 * q[a] - x[i][a];
+                w2[j][0] = -1;
+            }
             for (b = 0; b < 2; b++) /* a corner image: reflected in each wall */
                 if (w2[j][b] >= 0) {
                     const double *n2 = sm->w[w2[j][b]].n;
@@ -921,7 +961,7 @@ static inline int sph_mirror_ppe_coef(const sph_mirror *sm, double rho0, double 
  * edge, the interior angle at a vertex (3D; Baerentzen & Aanaes 2005);
  * in 2D 1 everywhere (the bisector at a vertex). */
 static inline double sph__mirror_closest(const sph_mirror *sm, const sph_mirror_wall *w,
-                                         const double *p, double *wt)
+                                         const double *p, double *wt, double *qo)
 {
     const double pi = 3.14159265358979323846;
     double r[3], q[3];
@@ -934,6 +974,7 @@ static inline double sph__mirror_closest(const sph_mirror *sm, const sph_mirror_
         q[2] = 0;
         *wt = 1.0;
         r[0] = p[0] - q[0]; r[1] = p[1] - q[1]; r[2] = 0;
+        if (qo) for (k = 0; k < 3; k++) qo[k] = q[k];
         return sph__mirror_dot(r, r);
     } else {
         /* Ericson 5.1.5: Voronoi regions of the vertices, edges, face */
@@ -983,6 +1024,7 @@ static inline double sph__mirror_closest(const sph_mirror *sm, const sph_mirror_
         for (k = 0; k < 3; k++) q[k] = a[k] + ab[k] * v + ac[k] * t;
     done:
         for (k = 0; k < 3; k++) r[k] = p[k] - q[k];
+        if (qo) for (k = 0; k < 3; k++) qo[k] = q[k];
         return sph__mirror_dot(r, r);
     }
 }
@@ -1005,7 +1047,7 @@ static inline int sph__mirror_escape1(const sph_mirror *sm, const double *p,
     if (sm->cell_type[c] == 1) return 0;   /* empty cell inside */
     for (k = sm->cell_start[c]; k < sm->cell_start[c + 1]; k++) {
         const sph_mirror_wall *w = &sm->w[sm->cell_wall[k]];
-        double wt, d2 = sph__mirror_closest(sm, w, p, &wt);
+        double wt, d2 = sph__mirror_closest(sm, w, p, &wt, NULL);
         if (d2 < dmin) { dmin = d2; best = sm->cell_wall[k]; }
     }
     if (best < 0 || !(dmin < sm->range * sm->range)) return 0; /* not judged */
@@ -1016,7 +1058,7 @@ static inline int sph__mirror_escape1(const sph_mirror *sm, const double *p,
      * with its normal, weighted as the angle-weighted pseudo-normal */
     for (k = sm->cell_start[c]; k < sm->cell_start[c + 1]; k++) {
         const sph_mirror_wall *w = &sm->w[sm->cell_wall[k]];
-        double wt, d = sqrt(sph__mirror_closest(sm, w, p, &wt));
+        double wt, d = sqrt(sph__mirror_closest(sm, w, p, &wt, NULL));
         if (d <= dmin + tie)
             sn += wt * (sph__mirror_dot(w->n, p) + w->n[3]);
     }
