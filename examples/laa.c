@@ -81,7 +81,7 @@ int main(int argc, char **argv)
     if (!c || !ssr || sph_isph_attach(&s, c, sizeof *c, NULL)) return sph_run_end(&r, "no memory");
     for (i = 0, K[0] = 0; i < s.n; i++) K[0] += c[i] = s.x[i][2] > 0;
     sp.c_init[SPH_TH] = sp.c_inflow[SPH_TH] = 9.11e-8, sp.amp_mode = SPH_SPECIES_AMP_STEP, sp.amp_ssr_max = 1;
-    sp.c_bp_star = 1e13, sp.k_in = 2 * sph_species_k_crit(&sp, sp.c_init); /* C_bp* 1e7/ml, k_in: bfs.c's */
+    sp.c_bp_star = 2e13, sp.k_in = 2 * sph_species_k_crit(&sp, sp.c_init); /* C_bp* 2e7/ml, k_in: bfs.c's */
     if (thr && sph_run_check(&r, sph_thrombus_init(&th, (td.sp = &sp, td.injured_region = -1, &td), &s),
                              th.err.msg)) return sph_run_end(&r, "no run");
     if (thr) r.th = &th, sph_run_field(&r, sph_vtk_flags("solid", th.solid)),
