@@ -99,7 +99,12 @@
  * released at the device). They stay in the PPE, the viscous sums and the
  * species exchange as particles (the monolithic treatment: the fluid sees
  * u = 0 on them at every step) and may turn solid like any other; solids
- * bond to them. Not the thrombus solid: a solid is held by springs to
+ * bond to them. A held particle keeps the blood's viscosity when solid
+ * (not the clot's nu_s or visc_factor nu, nor in th.dt_solid): the device
+ * is as viscous as in a run without clotting, so the flow past it does
+ * not change when its particles turn solid with no clot on them (the
+ * aneurysm's dome slowed 34 % within 0.05 s of t_clot with the clot's
+ * viscosity on its 60 wire particles; doc/aneurysm.md). Not the thrombus solid: a solid is held by springs to
  * other solids and anchored only within dx/2 of a wall, so over an open
  * neck it would be an elastic net moving with the flow, not a fixed
  * device. th.held and th.x_held are attached to the solver (they follow
@@ -164,7 +169,7 @@
  * viscosity (desc.solid_re, th.nu_solid, th.dt_solid) in place of the
  * clot CFL cap (desc.cfl_solid now off by default); 2026-12 stages
  * (desc.t_species, desc.t_clot); 2026-12 held particles (desc.held,
- * desc.held_th).
+ * desc.held_th); 2026-12 held solids keep the blood's viscosity.
  */
 #ifndef SPH_THROMBUS_H
 #define SPH_THROMBUS_H
@@ -526,7 +531,7 @@ static inline int sph__thrombus_species(sph_thrombus *th)
 
 /* The clot's viscosity (springs model, desc.solid_re = Re_s > 0): solid
  * particles get nu_s = max(nu, Umax dx / Re_s), Umax the largest speed of
- * u^n, the others the fluid's nu; the Morris viscous term pairs them with
+ * u^n, the others (and held solids: Held particles above) the fluid's nu; the Morris viscous term pairs them with
  * (nu_i + nu_j), so the fluid's first layer on the clot sees about half of
  * it. nu_s's viscous limit 0.1 h^2 / nu_s goes into th.dt_solid (and the
  * dt control). Why: doc/thrombus_stability.md and "Stability" at the top. */
@@ -538,11 +543,11 @@ static inline int sph__thrombus_solid_viscosity(sph_thrombus *th)
     for (i = 0; i < n; i++) {
         double v = s->u[i][0] * s->u[i][0] + s->u[i][1] * s->u[i][1] + s->u[i][2] * s->u[i][2];
         if (v > u2) u2 = v;
-        any |= th->solid[i];
+        any |= th->solid[i] && !(th->held && th->held[i]);
     }
     nus = sqrt(u2) * s->d.dx / th->d.solid_re;
     if (nus < th->nu0) nus = th->nu0;
-    for (i = 0; i < n; i++) s->nuv[i] = th->solid[i] ? nus : th->nu0;
+    for (i = 0; i < n; i++) s->nuv[i] = th->solid[i] && !(th->held && th->held[i]) ? nus : th->nu0;
     th->nu_solid = nus;
     th->dt_solid = any && nus > 0 ? 0.1 * s->h * s->h / nus : HUGE_VAL;
     return SPH_OK;
@@ -634,7 +639,8 @@ static inline int sph_thrombus_step(sph_thrombus *th)
         if (st == SPH_OK && th->d.model == SPH_THROMBUS_SPRINGS && th->d.solid_re > 0)
             st = sph__thrombus_solid_viscosity(th);
     } else if (th->d.model == SPH_THROMBUS_VISCOUS) {
-        for (i = 0; i < n; i++) s->nuv[i] = th->solid[i] ? th->d.visc_factor * th->nu0 : th->nu0;
+        for (i = 0; i < n; i++)
+            s->nuv[i] = th->solid[i] && !(th->held && th->held[i]) ? th->d.visc_factor * th->nu0 : th->nu0;
     }
     if (!th->d.no_spring_dt && (st = sph__thrombus_cap_dt(th, th->dt_springs, "spring")) != SPH_OK)
         return st;

@@ -14,6 +14,7 @@
  *     driver did it before the option); a run with an all-zero held list
  *     is the same as one without any;
  *   - the post is felt: the channel's mean u_x is lower than without it;
+ *   - held solids keep the blood's viscosity (held_solid below);
  *   - a negative held_th is refused at init.
  * H = 1 mm, 20 particles across, L = 2 mm, nu = 3.3e-6 m^2/s, rho = 1060.
  */
@@ -36,8 +37,9 @@ typedef struct {
     int st;
 } chan;
 
-/* mode 0: no held list; 1: the post held by the option; 2: an all-zero list */
-static void chan_init(chan *c, int mode, double held_th)
+/* mode 0: no held list; 1: the post held by the option; 2: an all-zero list;
+ * t_clot: the clot stage's start (1 s: past the end) */
+static void chan_init_clot(chan *c, int mode, double held_th, double t_clot, double re_s)
 {
     sph_isph_desc d;
     sph_thrombus_desc td;
@@ -58,9 +60,14 @@ static void chan_init(chan *c, int mode, double held_th)
         held[i] = mode == 1 && in_post(c->s.x[i]);
     }
     memset(&td, 0, sizeof td);
-    td.injured_region = -1; td.t_species = T_SP; td.t_clot = 1.0;
-    td.held = mode ? held : NULL; td.held_th = held_th;
+    td.injured_region = -1; td.t_species = T_SP; td.t_clot = t_clot;
+    td.held = mode ? held : NULL; td.held_th = held_th; td.solid_re = re_s;
     if (c->st == SPH_OK) c->st = sph_thrombus_init(&c->th, &td, &c->s);
+}
+
+static void chan_init(chan *c, int mode, double held_th)
+{
+    chan_init_clot(c, mode, held_th, 1.0, 0);
 }
 
 static void chan_free(chan *c)
@@ -76,6 +83,71 @@ static int same(const chan *a, const chan *b)
     return a->s.n == b->s.n && !memcmp(a->s.x, b->s.x, (size_t)a->s.n * sizeof *a->s.x) &&
            !memcmp(a->s.u, b->s.u, (size_t)a->s.n * sizeof *a->s.u) &&
            !memcmp(a->th.c, b->th.c, (size_t)a->s.n * sizeof *a->th.c);
+}
+
+/* Held solids keep the blood's viscosity: the post's bound platelets set
+ * above C_bp* at the start, so it turns solid at t_clot = T_SP; every step
+ * its nu must be the fluid's, and the run must be, bit for bit, the run in
+ * which nothing clots (t_clot past the end): a solid device with no clot
+ * on it is the same device. The naive variant, the post held by hand
+ * (ordinary solids with the clot's viscosity nu_s = Umax dx / Re_s, the
+ * treatment of the held particles before), is shown to differ. Re_s =
+ * 0.03 makes nu_s about 10 nu in this slow channel (Umax 0.019 m/s; the
+ * aneurysm's wires at Re_s = 3 had 20 nu: 0.43 m/s, dx 0.4 mm). */
+static const double RE_S = 0.03;
+static void held_solid(void)
+{
+    static chan clot, flow, hand;
+    static double x0[N][3];
+    double ux_clot = 0, ux_flow = 0, ux_hand = 0, nu_hand = 0;
+    int i, k, nu_blood = 1, same_flow = 1, same_hand = 1, solid_post = 0, solid_free = 0;
+    chan_init_clot(&clot, 1, 0, T_SP, RE_S);
+    chan_init_clot(&flow, 1, 0, 1.0, RE_S);
+    chan_init_clot(&hand, 0, 0, T_SP, RE_S);
+    CHECK(clot.st == SPH_OK && flow.st == SPH_OK && hand.st == SPH_OK);
+    if (clot.st || flow.st || hand.st) return;
+    for (i = 0; i < N; i++) {
+        memcpy(x0[i], clot.s.x[i], sizeof x0[i]);
+        if (in_post(x0[i]))
+            clot.th.c[i][SPH_BP] = flow.th.c[i][SPH_BP] = hand.th.c[i][SPH_BP] = 2 * clot.th.sp.c_bp_star;
+    }
+    for (k = 0; k < STEPS && clot.st == SPH_OK && flow.st == SPH_OK && hand.st == SPH_OK; k++) {
+        clot.st = sph_thrombus_step(&clot.th);
+        flow.st = sph_thrombus_step(&flow.th);
+        hand.st = sph_thrombus_step(&hand.th);
+        for (i = 0; i < hand.s.n && hand.st == SPH_OK; i++) /* by hand, after the step */
+            if (in_post(x0[i])) {
+                memcpy(hand.s.x[i], x0[i], sizeof x0[i]);
+                hand.s.u[i][0] = hand.s.u[i][1] = hand.s.u[i][2] = 0;
+            }
+        for (i = 0; i < clot.s.n; i++)
+            if (clot.th.held[i] && clot.th.solid[i]) nu_blood &= clot.s.nuv[i] == NU;
+        for (i = 0; i < hand.s.n; i++)
+            if (in_post(x0[i]) && hand.th.solid[i]) nu_hand = fmax(nu_hand, hand.s.nuv[i]);
+        same_flow &= same(&clot, &flow);
+        same_hand &= same(&hand, &flow);
+    }
+    CHECK(clot.st == SPH_OK && flow.st == SPH_OK && hand.st == SPH_OK);
+    for (i = 0; i < clot.s.n; i++) {
+        if (in_post(x0[i])) solid_post += clot.th.solid[i];
+        else solid_free += clot.th.solid[i];
+        ux_clot += clot.s.u[i][0] / clot.s.n;
+        ux_flow += flow.s.u[i][0] / flow.s.n;
+        ux_hand += hand.s.u[i][0] / hand.s.n;
+    }
+    printf("  held solid post: %d of 24 solid (%d free solids), nu %s the blood's every step; "
+           "mean u_x %.6g m/s, %.6g without clotting (bit for bit: %s); held by hand as plain solids: "
+           "nu up to %.3g m^2/s (%.1f x), mean u_x %.6g m/s at t %.3g s (its dt: the clot's viscous limit)\n",
+           solid_post, solid_free,
+           nu_blood ? "is" : "is NOT", ux_clot, ux_flow, same_flow ? "yes" : "no", nu_hand, nu_hand / NU,
+           ux_hand, hand.s.t);
+    CHECK_EQ_INT(solid_post, 24);
+    CHECK_EQ_INT(solid_free, 0);
+    CHECK(nu_blood);
+    CHECK(same_flow);
+    CHECK(nu_hand > 2 * NU); /* the naive variant: the clot's viscosity on the device */
+    CHECK(!same_hand);
+    chan_free(&clot); chan_free(&flow); chan_free(&hand);
 }
 
 int main(void)
@@ -147,6 +219,7 @@ int main(void)
     CHECK(ux_opt < 0.95 * ux_none);
     CHECK(near > far && far >= c_init * (1 - 1e-12));
     chan_free(&opt); chan_free(&hand); chan_free(&none); chan_free(&zero);
+    held_solid();
     chan_init(&opt, 1, -1); /* refused */
     CHECK(opt.st == SPH_ERR_ARG);
     if (opt.st != SPH_OK) sph_isph_free(&opt.s), sph_mesh2d_free(&opt.w);
