@@ -102,13 +102,14 @@
  * bond to them. A held particle keeps the blood's viscosity when solid
  * (not the clot's nu_s or visc_factor nu, nor in th.dt_solid): the device
  * is as viscous as in a run without clotting, so the flow past it does
- * not change when its particles turn solid with no clot on them (the
- * aneurysm's dome slowed 34 % within 0.05 s of t_clot with the clot's
- * viscosity on its 60 wire particles; doc/aneurysm.md). Not the thrombus solid: a solid is held by springs to
- * other solids and anchored only within dx/2 of a wall, so over an open
- * neck it would be an elastic net moving with the flow, not a fixed
- * device. th.held and th.x_held are attached to the solver (they follow
- * removals; inserted particles are not held) and so are in checkpoints.
+ * not change when its particles turn solid with no clot on them (with the
+ * clot's viscosity, 20 nu, on the aneurysm's 60 wire particles the dome
+ * slowed by a third within 0.05 s of t_clot; doc/aneurysm.md). Not the
+ * thrombus solid: a solid is held by springs to other solids and
+ * anchored only within dx/2 of a wall, so over an open neck it would be
+ * an elastic net moving with the flow, not a fixed device. th.held and
+ * th.x_held are attached to the solver (they follow removals; inserted
+ * particles are not held) and so are in checkpoints.
  *
  * Stability (doc/thrombus_stability.md has the measurements): a clot in a
  * fast flow needs, besides the flow's CFL,
@@ -531,10 +532,11 @@ static inline int sph__thrombus_species(sph_thrombus *th)
 
 /* The clot's viscosity (springs model, desc.solid_re = Re_s > 0): solid
  * particles get nu_s = max(nu, Umax dx / Re_s), Umax the largest speed of
- * u^n, the others (and held solids: Held particles above) the fluid's nu; the Morris viscous term pairs them with
- * (nu_i + nu_j), so the fluid's first layer on the clot sees about half of
- * it. nu_s's viscous limit 0.1 h^2 / nu_s goes into th.dt_solid (and the
- * dt control). Why: doc/thrombus_stability.md and "Stability" at the top. */
+ * u^n, the others (and held solids: Held particles above) the fluid's
+ * nu; the Morris viscous term pairs them with (nu_i + nu_j), so the
+ * fluid's first layer on the clot sees about half of it. nu_s's viscous
+ * limit 0.1 h^2 / nu_s goes into th.dt_solid (and the dt control). Why:
+ * doc/thrombus_stability.md and "Stability" at the top. */
 static inline int sph__thrombus_solid_viscosity(sph_thrombus *th)
 {
     sph_isph *s = th->s;
