@@ -78,6 +78,19 @@ static void chan_free(chan *c)
 }
 
 /* The same bits: positions, velocities and species of every particle. */
+/* The post held by hand after a step: back at x0 with u = 0, and its
+ * thrombin set to c_th when c_th >= 0. */
+static void hold_by_hand(chan *c, const double (*x0)[3], double c_th)
+{
+    int i;
+    for (i = 0; i < c->s.n; i++)
+        if (in_post(x0[i])) {
+            memcpy(c->s.x[i], x0[i], sizeof x0[i]);
+            c->s.u[i][0] = c->s.u[i][1] = c->s.u[i][2] = 0;
+            if (c_th >= 0) c->th.c[i][SPH_TH] = c_th;
+        }
+}
+
 static int same(const chan *a, const chan *b)
 {
     return a->s.n == b->s.n && !memcmp(a->s.x, b->s.x, (size_t)a->s.n * sizeof *a->s.x) &&
@@ -115,11 +128,7 @@ static void held_solid(void)
         clot.st = sph_thrombus_step(&clot.th);
         flow.st = sph_thrombus_step(&flow.th);
         hand.st = sph_thrombus_step(&hand.th);
-        for (i = 0; i < hand.s.n && hand.st == SPH_OK; i++) /* by hand, after the step */
-            if (in_post(x0[i])) {
-                memcpy(hand.s.x[i], x0[i], sizeof x0[i]);
-                hand.s.u[i][0] = hand.s.u[i][1] = hand.s.u[i][2] = 0;
-            }
+        if (hand.st == SPH_OK) hold_by_hand(&hand, (const double (*)[3])x0, -1);
         for (i = 0; i < clot.s.n; i++)
             if (clot.th.held[i] && clot.th.solid[i]) nu_blood &= clot.s.nuv[i] == NU;
         for (i = 0; i < hand.s.n; i++)
@@ -178,12 +187,7 @@ int main(void)
         hand.st = sph_thrombus_step(&hand.th);
         none.st = sph_thrombus_step(&none.th);
         zero.st = sph_thrombus_step(&zero.th);
-        for (i = 0; i < hand.s.n && hand.st == SPH_OK; i++) /* by hand, after the step */
-            if (in_post(x0[i])) {
-                memcpy(hand.s.x[i], x0[i], sizeof x0[i]);
-                hand.s.u[i][0] = hand.s.u[i][1] = hand.s.u[i][2] = 0;
-                if (on) hand.th.c[i][SPH_TH] = C_HELD;
-            }
+        if (hand.st == SPH_OK) hold_by_hand(&hand, (const double (*)[3])x0, on ? C_HELD : -1);
         for (i = 0; i < opt.s.n; i++) {
             if (!in_post(x0[i])) continue;
             stay &= !memcmp(opt.s.x[i], x0[i], sizeof x0[i]) && opt.s.u[i][0] == 0 &&
