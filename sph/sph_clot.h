@@ -603,7 +603,7 @@ static inline int sph_clot_stop_add(sph_clot_stop *r, double t, double L)
  * sph_clot_measure_now; the window reset when reset). The fluxes are time
  * means because a step's flux pulses: each inlet layer inserted at once
  * moves the whole incompressible flow (a straight 3D pipe at 8 across:
- * flux / Q 0.75 - 1.25 from step to step, mean 0.990; doc/bfs_clot.md).
+ * flux / Q 0.75 - 1.26 from step to step, mean 0.990; doc/bfs_clot.md).
  * A checkpoint saves wf.sum, wf.cnt (wf.nbin each) and p (plain data)
  * with sph_run_state. */
 typedef struct sph_clot_watch {
