@@ -14,7 +14,7 @@
 #include "sph/sph_mesh_build.h"
 #include "sph/sph_mesh_fill.h"
 #include "sph/sph_probe.h"
-#include "sph/sph_clot.h"
+#include "sph/sph_run_clot.h"
 #define STEP_FACE 5 /* the trigger's wall region */
 static int below_edge(void *ctx, const double x[3]) /* amp_mask: nearer the outer wall than the step's edge */
 {
@@ -24,21 +24,14 @@ static int below_edge(void *ctx, const double x[3]) /* amp_mask: nearer the oute
 int main(int argc, char **argv)
 {
     const double l1 = 20e-3, l2 = 100e-3, D1 = 10e-3, D2 = 15e-3, S = 2.5e-3; /* [m] */
-    sph_case cs;
-    sph_run r = {0};
-    sph_isph_desc d = {0};
-    sph_isph s;
-    sph_thrombus_desc td = {0};
-    sph_thrombus th;
-    sph_species_params sp;
-    sph_clot_desc cd = {0};
-    sph_clot_watch w;  /* history.csv's flow and clot figures, the stop rule */
-    sph_error err;
+    sph_case cs; sph_run r = {0}; sph_isph_desc d = {0}; sph_isph s; sph_species_params sp;
+    sph_thrombus_desc td = {0}; sph_thrombus th; sph_clot_desc cd = {0};
+    sph_clot_watch w; /* history.csv's flow and clot figures, the stop rule (sph_run_clot.h) */
     char band[512];
     double (*x0)[3] = NULL, *vol, pr[5][3], f[5][11], w0[5], q_lmin, ramp, dx, mu, probe_dt, u_mean, c3, cbp;
     double edge[2], frame_dt, t_min;
     double kc = (sph_species_params_default(&sp), sph_species_k_crit(&sp, sp.c_init));
-    int i, k, n0 = 0, st, dim, inflow, ch, cp, due, below;
+    int i, k, n0 = 0, st, dim, inflow, ch, cp, below;
     sph_case_param P[] = {
         SPH_CASE_INT("dim", &dim, 3, 2, 3, "3: axisymmetric expansion; 2: planar step"),
         SPH_CASE_REAL("dx", &dx, 1e-3, 1e-4, 1.25e-3, 0, "particle spacing [m] (thesis: about 4.5e-4)"),
@@ -95,15 +88,14 @@ int main(int argc, char **argv)
     u_mean = q_lmin * 1e-3 / 60 / (0.25 * SPH_KERNEL_PI * D1 * D1);
     d.dim = dim; d.dx = dx; d.nu = mu / d.rho;
     d.open.profile = inflow ? SPH_OPEN_FLAT : SPH_OPEN_PARABOLIC; d.open.u_mean = u_mean; d.open.ramp = ramp;
-    d.n_max = n0 + n0 / 2; /* room for the particles the inlet inserts */
-    d.u_blowup = 20 * u_mean;
+    d.n_max = n0 + n0 / 2, d.u_blowup = 20 * u_mean; /* room for the particles the inlet inserts */
     d.dt_max = d.cfl * dx / (2 * u_mean); /* the parabolic inlet's centreline is 2 u_mean (3D; 2D 1.5) */
     if (sph_run_init(&r, &s, &d, n0, sph_run_keep(&r, x0))) return sph_run_end(&r, "no run");
     sp.amp_mode = SPH_SPECIES_AMP_STEP; sp.c_bp_star = cbp * SPH_SPECIES_PER_ML;
     td.sp = &sp; td.injured_region = STEP_FACE; /* model springs, species on from t_species */
     if (td.amp_dist >= 1) td.amp_dist = 0; /* everywhere */
     edge[0] = S, edge[1] = dim == 3 ? 0.5 * D1 : 0;
-    if (below) td.amp_mask = below_edge, td.amp_ctx = edge;
+    if (below) td.amp_mask = below_edge, td.amp_ctx = edge; /* y < S (2D), r > R1 (3D) */
     if (sph_run_check(&r, sph_thrombus_init(&th, &td, &s), th.err.msg)) return sph_run_end(&r, "no run");
     r.th = &th;
     vol = sph_run_alloc(&r, (size_t)s.n_max, sizeof *vol); /* the lattice's: s.V is set by the first step */
@@ -111,33 +103,19 @@ int main(int argc, char **argv)
     cd.dom = *sph_isph_domain(&s); cd.dx = dx; cd.x_step = l1; cd.wall = dim == 3 ? 0.5 * D2 : 0;
     if (sph_clot_watch_init(&w, &cd, l2, 0.5 * l1, l1 + l2 - 5 * dx, t_min) != SPH_OK) /* flux slabs */
         return sph_run_end(&r, "no run");
-    sph_run_keep(&r, w.wf.sum), sph_run_keep(&r, w.wf.cnt); /* freed with the run's arrays */
-    for (k = 0; k < 5; k++) { /* A-E: d/2, then d apart; mid step height in the plane z = 0 */
-        pr[k][0] = l1 + (k + 0.5) * S;
-        pr[k][1] = dim == 3 ? 0.5 * (D1 + S) : 0.5 * S; pr[k][2] = 0;
-    }
-    sph_run_field(&r, sph_vtk_vector("velocity", s.u[0]));
-    sph_run_field(&r, sph_vtk_column("pressure", s.psi, 1, d.rho));
-    sph_run_thrombus_fields(&r, &th); /* the seven species, solid */
-    ch = sph_run_csv(&r, "history.csv", "t," SPH_CLOT_WATCH_HEADER "\n", 0.05);
-    cp = sph_run_csv(&r, "probes.csv", "t,point,ux,uy,uz,p,kernel_sum,th,fi,ap,bp\n", probe_dt);
-    if (sph_run_state(&r, "wf_sum", w.wf.sum, (size_t)w.wf.nbin * sizeof *w.wf.sum) || sph_run_state(&r,
-        "wf_cnt", w.wf.cnt, (size_t)w.wf.nbin * sizeof *w.wf.cnt) || sph_run_state(&r, "watch", &w.p,
-        sizeof w.p))
+    for (k = 0; k < 5; k++) /* A-E: d/2, then d apart; mid step height in the plane z = 0 */
+        pr[k][0] = l1 + (k + 0.5) * S, pr[k][1] = dim == 3 ? 0.5 * (D1 + S) : 0.5 * S, pr[k][2] = 0;
+    sph_run_field(&r, sph_vtk_vector("velocity", s.u[0])); /* then p, the 7 species, solid */
+    sph_run_field(&r, sph_vtk_column("pressure", s.psi, 1, d.rho)), sph_run_thrombus_fields(&r, &th);
+    if ((ch = sph_run_clot_history(&r, &w, 0.05)) < 0 || (cp = sph_run_csv(&r, "probes.csv",
+        "t,point,ux,uy,uz,p,kernel_sum,th,fi,ap,bp\n", probe_dt)) < 0)
         return sph_run_end(&r, "no run");
-    do {
-        const double (*X)[3] = (const double (*)[3])s.x, (*U)[3] = (const double (*)[3])s.u;
-        if (s.t > 0) sph_clot_watch_step(&w, s.n, X, U, s.V, s.dt); /* every step into the window */
-        if (((due = sph_run_due(&r, ch)) || s.t >= r.t_end || r.halt) &&
-            sph_clot_watch_row(&w, s.n, X, U, s.V, th.solid, &th.net, due, &err) != SPH_OK)
-            return sph_case_fail(&cs, err.status, "%s", err.msg), sph_run_end(&r, "failed");
-        if (due && sph_clot_watch_text(&w, th.broken, band, sizeof band) > 0)
-            sph_run_row(&r, ch, "%.6g,%s\n", s.t, band);
-        if (due && s.t >= td.t_clot && sph_clot_stop_add(&w.p.stop, s.t, w.cm.length_step)) r.halt = 1;
-        if (due && w.cm.length_step > l2 - 5 * dx) r.halt = 2; /* at the outlet: no length to converge */
+    do { /* history.csv's row, the stop rule from t_clot, the clot at the outlet (no length to converge) */
+        if (sph_run_clot_step(&r, &w, ch, td.t_clot, l2 - 5 * dx)) return sph_run_end(&r, "failed");
         if (sph_run_due(&r, cp)) { /* u, psi, the species: 11 values per point */
             sph_probe_field pf[3] = {{s.u[0], 3, 0}, {s.psi, 1, 0}, {th.c[0], SPH_NSPECIES, 0}};
-            sph_probe_shepard(&cd.dom, s.n, X, vol, NULL, 3, pf, 5, (const double (*)[3])pr, f[0], w0, NULL);
+            sph_probe_shepard(&cd.dom, s.n, (const double (*)[3])s.x, vol, NULL, 3, pf, 5,
+                              (const double (*)[3])pr, f[0], w0, NULL);
             for (k = 0; k < 5; k++)
                 sph_run_row(&r, cp, "%.6g,%c,%.6g,%.6g,%.6g,%.6g,%.4g,%.4g,%.4g,%.4g,%.4g\n", s.t, 'A' + k,
                             f[k][0], f[k][1], f[k][2], f[k][3] * d.rho, w0[k], f[k][5], f[k][7], f[k][9],
