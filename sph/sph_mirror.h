@@ -186,7 +186,8 @@
  * sm.wall2); 2026-12 sph_mirror_escaped_ball (the escape check of the
  * particles that left their wall-free ball, sm.tested); 2026-12 ridge
  * mirrors (desc.ridges); 2026-12 sph_mirror_move_scale (a move kept off
- * the walls).
+ * the walls); 2026-12 generate tests only the walls whose prism meets the
+ * particle's cell (sm.cell_mwall), the same mirrors.
  */
 #ifndef SPH_MIRROR_H
 #define SPH_MIRROR_H
@@ -280,6 +281,9 @@ typedef struct sph_mirror {
     double lo[3], hi[3], cs, inv_cs; /* [m] grid box, cell side; [1/m] */
     int *cell_start;    /* [ncell + 1] into cell_wall */
     int *cell_wall;     /* walls of each cell, ascending */
+    int *cell_mstart;   /* [ncell + 1] into cell_mwall */
+    int *cell_mwall;    /* of each cell's walls those that can mirror a
+                           point of it (sph__mirror_prism), ascending */
     signed char *cell_type; /* 0 walls, 1 empty inside, 2 empty outside */
     /* Work arrays. */
     int *off;           /* [cap_n + 1] per-particle counts, then offsets */
@@ -296,6 +300,7 @@ static inline void sph_mirror_free(sph_mirror *sm)
 {
     free(sm->src); free(sm->wall); free(sm->wall2); free(sm->w); free(sm->cell_start);
     free(sm->cell_wall); free(sm->cell_type); free(sm->off);
+    free(sm->cell_mstart); free(sm->cell_mwall);
     memset(sm, 0, sizeof *sm);
 }
 
@@ -400,8 +405,10 @@ static inline int sph__mirror_find(const sph_mirror *sm, const double *p,
         return -1;
     c = sph__mirror_cell(sm, p);
     if (c < 0) return 0;
-    for (k = sm->cell_start[c]; k < sm->cell_start[c + 1]; k++) {
-        int wi = sm->cell_wall[k], j, dup = 0;
+    /* only the walls whose prism meets the cell: the others fail a test
+     * below for every p in it (sph__mirror_prism) */
+    for (k = sm->cell_mstart[c]; k < sm->cell_mstart[c + 1]; k++) {
+        int wi = sm->cell_mwall[k], j, dup = 0;
         const sph_mirror_wall *w = &sm->w[wi];
         double d = sph__mirror_dot(w->n, p) + w->n[3];
         if (!(d >= 0.0 && d < sm->range)) continue;
@@ -462,6 +469,45 @@ static inline int sph__mirror_inside2(const void *mesh, const double p[3])
     return sph_mesh2d_winding((const sph_mesh2d *)mesh, p) > 0;
 }
 
+/* The range of f . p + f[3] over the cell box of centre cc, half side hs
+ * [m] (dim axes): *lo, *hi. */
+static inline void sph__mirror_span(const double *f, const double *cc, double hs, int dim,
+                                    double *lo, double *hi)
+{
+    double m = sph__mirror_dot(f, cc) + f[3], r = 0.0;
+    int a;
+    for (a = 0; a < dim; a++) r += fabs(f[a]);
+    *lo = m - hs * r;
+    *hi = m + hs * r;
+}
+
+/* 0 when no point of the cell box (centre cc, half side hs [m]) can pass
+ * find's tests of wall w (0 <= d < range, foot point inside the closed
+ * triangle or segment), else 1. Each test is a half-space (d and the
+ * barycentric coordinates are linear in p), and a box wholly outside one
+ * of them fails it everywhere; a box that meets each half-space but not
+ * their intersection is kept, so the test only ever keeps too many. The
+ * slacks (1e-6 in barycentric units, 1e-6 range, 1e-6 of the box) lie far
+ * above the rounding of find's sums. Why: a cell holds every wall within
+ * range of it, which the escape check and the ridges need, 4 - 5 times the
+ * walls whose prism (the triangle swept range along its normal) meets it
+ * in the pipe tracer's faceted pipe; find tested them all, twice a step
+ * (doc/ppe_perf.md section 8). */
+static inline int sph__mirror_prism(const sph_mirror *sm, const sph_mirror_wall *w,
+                                    const double *cc, double hs)
+{
+    double lo, hi, tb = -1e-6;
+    int k;
+    hs *= 1.0 + 1e-6;
+    sph__mirror_span(w->n, cc, hs, sm->dim, &lo, &hi);
+    if (hi < -1e-6 * sm->range || lo >= sm->range * (1.0 + 1e-6)) return 0;
+    for (k = 0; k < (sm->dim == 3 ? 3 : 1); k++) {
+        sph__mirror_span(w->e[k], cc, hs, sm->dim, &lo, &hi);
+        if (hi < tb || (sm->dim == 2 && lo > 1.0 - tb)) return 0;
+    }
+    return 1;
+}
+
 static inline int sph__mirror_grid(sph_mirror *sm, const sph_mirror_desc *d,
                                    const void *mesh, sph__mirror_inside_fn inside)
 {
@@ -469,7 +515,7 @@ static inline int sph__mirror_grid(sph_mirror *sm, const sph_mirror_desc *d,
     double hd;
     long total = 1;
     int a, t, k, pass, *queue = NULL;
-    int64_t nent = 0;
+    int64_t nent = 0, ment = 0;
     for (t = 0; t < sm->nwall; t++)
         for (k = 0; k < (sm->dim == 3 ? 3 : 2); k++)
             for (a = 0; a < sm->dim; a++) {
@@ -500,8 +546,9 @@ static inline int sph__mirror_grid(sph_mirror *sm, const sph_mirror_desc *d,
     }
     sm->ncell = (int)total;
     sm->cell_start = (int *)calloc((size_t)sm->ncell + 1, sizeof *sm->cell_start);
+    sm->cell_mstart = (int *)calloc((size_t)sm->ncell + 1, sizeof *sm->cell_mstart);
     sm->cell_type = (signed char *)calloc((size_t)sm->ncell, 1);
-    if (!sm->cell_start || !sm->cell_type) return SPH_ERR_NOMEM;
+    if (!sm->cell_start || !sm->cell_mstart || !sm->cell_type) return SPH_ERR_NOMEM;
     hd = 0.5 * sm->cs * sqrt((double)sm->dim);
     /* Two passes over the walls in index order (count, then fill), so each
      * cell's list is ascending: the mirrors of a particle come in wall
@@ -510,14 +557,18 @@ static inline int sph__mirror_grid(sph_mirror *sm, const sph_mirror_desc *d,
         if (pass == 1) {
             int c;
             for (c = 0; c < sm->ncell; c++) {
-                int64_t cnt = sm->cell_start[c];
+                int64_t cnt = sm->cell_start[c], mc = sm->cell_mstart[c];
                 sm->cell_start[c] = (int)nent;
+                sm->cell_mstart[c] = (int)ment;
                 nent += cnt;
+                ment += mc;
                 if (nent > INT_MAX) return SPH_ERR_CAPACITY;
             }
             sm->cell_start[sm->ncell] = (int)nent;
+            sm->cell_mstart[sm->ncell] = (int)ment;
             sm->cell_wall = (int *)malloc(((size_t)nent + 1) * sizeof *sm->cell_wall);
-            if (!sm->cell_wall) return SPH_ERR_NOMEM;
+            sm->cell_mwall = (int *)malloc(((size_t)ment + 1) * sizeof *sm->cell_mwall);
+            if (!sm->cell_wall || !sm->cell_mwall) return SPH_ERR_NOMEM;
         }
         for (t = 0; t < sm->nwall; t++) {
             const sph_mirror_wall *w = &sm->w[t];
@@ -548,12 +599,18 @@ static inline int sph__mirror_grid(sph_mirror *sm, const sph_mirror_desc *d,
                             continue;
                         if (pass == 0) sm->cell_start[c]++;
                         else sm->cell_wall[sm->cell_start[c]++] = t;
+                        if (!sph__mirror_prism(sm, w, cc, 0.5 * sm->cs)) continue;
+                        if (pass == 0) sm->cell_mstart[c]++;
+                        else sm->cell_mwall[sm->cell_mstart[c]++] = t;
                     }
         }
-        if (pass == 1) { /* cell_start was advanced to the ends: shift back */
+        if (pass == 1) { /* the starts were advanced to the ends: shift back */
             int c;
-            for (c = sm->ncell; c > 0; c--) sm->cell_start[c] = sm->cell_start[c - 1];
-            sm->cell_start[0] = 0;
+            for (c = sm->ncell; c > 0; c--) {
+                sm->cell_start[c] = sm->cell_start[c - 1];
+                sm->cell_mstart[c] = sm->cell_mstart[c - 1];
+            }
+            sm->cell_start[0] = sm->cell_mstart[0] = 0;
         }
     }
     /* Cell types: walls (0), or empty: flood fill over face neighbours;
