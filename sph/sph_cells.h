@@ -44,10 +44,13 @@
  *
  * Memory: sph_cells_build() allocates and owns every array in sph_cells
  * (grid, permutation, sorted coordinates, the lists, the passes' per-thread
- * candidate buffers) and grows them only when n, the pair count or the
- * fullest cell outgrows them (with headroom: 1/8 for n and the pairs), so
- * a rebuild after particles moved allocates nothing (tests/test_alloc.c:
- * none in a step after the first). sph_cells_free() releases them all.
+ * candidate buffers, the hit words: ceil(m / 64) words a particle, m the
+ * candidates of its 3^dim cells, 81 bytes a particle in the pipe tracer's
+ * first step against the lists' 204) and grows them only when n, the pair
+ * count, the words or the fullest cell outgrows them (with headroom: 1/8
+ * for n, the pairs and the words), so a rebuild after particles moved
+ * allocates nothing (tests/test_alloc.c: none in a step after the first).
+ * sph_cells_free() releases them all.
  * The arrays stay valid until the next build or free.
  *
  * Algorithm: cells of side >= radius; particles are counting-sorted by cell
@@ -59,7 +62,9 @@
  * packed 64 to a word and the row is written by walking the set bits, so
  * the ~85% of candidates that miss cost almost nothing and no branch
  * depends on a distance. Two passes (count, then fill) write the lists
- * straight into their CSR place with no atomics.
+ * straight into their CSR place with no atomics; the count pass keeps the
+ * words (one bit per candidate, c.bits), so the fill pass tests no
+ * distance again.
  *
  * Locality: sph_cells_permute() reorders any per-particle array into cell
  * order (the permutation of the last build). Reordering the particle arrays
@@ -86,7 +91,8 @@
  * c.err_index), with the count kept in c.err_count; 2026-12 the passes'
  * buffers kept between builds, n's arrays with headroom (a build no
  * longer allocates); 2026-12 sph_cells_build_rows: lists for the first
- * rows only (the solver's mirrors are neighbours, never rows).
+ * rows only (the solver's mirrors are neighbours, never rows); 2026-12 the
+ * count pass's hit words kept for the fill pass (c.bits), the same lists.
  */
 #ifndef SPH_CELLS_H
 #define SPH_CELLS_H
@@ -147,6 +153,9 @@ typedef struct sph_cells {
     int max_in_cell;
     unsigned char *scratch; /* the passes' per-thread candidate buffers */
     size_t cap_scratch;     /* its bytes */
+    uint64_t *bits;       /* the count pass's hit words, which the fill pass reads */
+    int64_t *boff;        /* [ncell + 1] each cell's first word in bits */
+    int64_t cap_bits;
 } sph_cells;
 
 /* Checks the desc and sets up the grid; allocates nothing. Enters with any
@@ -205,10 +214,10 @@ static inline int sph_cells_init(sph_cells *c, const sph_cells_desc *d)
 static inline void sph_cells_free(sph_cells *c)
 {
     free(c->nb_start); free(c->nb); free(c->order); free(c->cell_start);
-    free(c->pcell); free(c->sxyz); free(c->scratch);
+    free(c->pcell); free(c->sxyz); free(c->scratch); free(c->bits); free(c->boff);
     c->nb_start = NULL; c->nb = NULL; c->order = NULL; c->cell_start = NULL;
-    c->pcell = NULL; c->sxyz = NULL; c->scratch = NULL;
-    c->cap_n = 0; c->cap_nb = 0; c->n = 0; c->cap_scratch = 0;
+    c->pcell = NULL; c->sxyz = NULL; c->scratch = NULL; c->bits = NULL; c->boff = NULL;
+    c->cap_n = 0; c->cap_nb = 0; c->n = 0; c->cap_scratch = 0; c->cap_bits = 0;
 }
 
 /* Wraps the periodic coordinates of n particles into [lo, hi). */
@@ -263,8 +272,9 @@ static inline int sph__cells_cell(const sph_cells *c, const double *x)
 
 /* Gathers the candidates of the 3^dim cells around cell `cell` into
  * (bx, by, bz, bi): coordinates, periodic images shifted, and caller
- * indices. Returns their number, and in *self the buffer position of the
- * cell's own first particle. */
+ * indices (bx NULL: no coordinates; bi NULL: no indices either). Returns
+ * their number, and in *self the buffer position of the cell's own first
+ * particle. */
 static inline int sph__cells_gather(const sph_cells *c, int cell, double *bx,
                                     double *by, double *bz, int *bi, int *self)
 {
@@ -289,12 +299,13 @@ static inline int sph__cells_gather(const sph_cells *c, int cell, double *bx,
         k = jc[0] + c->nc[0] * (jc[1] + c->nc[1] * jc[2]);
         k0 = c->cell_start[k];
         k1 = c->cell_start[k + 1];
+        if (bi) memcpy(bi + m, c->order + k0, (size_t)(k1 - k0) * sizeof(int));
+        if (!bx) { m += k1 - k0; continue; }
         for (k = k0; k < k1; k++, m++) {
             bx[m] = sx[k] + sh[0];
             by[m] = sy[k] + sh[1];
             bz[m] = sz[k] + sh[2];
         }
-        memcpy(bi + m - (k1 - k0), c->order + k0, (size_t)(k1 - k0) * sizeof(int));
     }
     return m;
 }
@@ -341,9 +352,15 @@ static inline int sph__cells_ctz(uint64_t v) /* v != 0 */
 #endif
 }
 
-/* One pass over all cells. fill = 0: row counts into nb_start[i + 1];
- * fill = 1: rows into nb, visiting only the hits of each 64-candidate word
- * (a neighbour costs a few instructions, a miss almost nothing). */
+/* One pass over all cells. fill = 0: row counts into nb_start[i + 1] and
+ * the hits, packed 64 candidates to a word, into c.bits (the words of the
+ * particle at cell-order position k of cell q from boff[q] + (k -
+ * cell_start[q]) ceil(m_q / 64), m_q the cell's candidates); fill = 1:
+ * rows into nb from those words, visiting only the hits (a neighbour
+ * costs a few instructions, a miss almost nothing). The fill pass reads
+ * the count pass's words instead of testing the distances again: the
+ * same rows at one distance test per candidate instead of two (0.58 of
+ * the build's time before, doc/ppe_perf.md section 8). */
 static inline int sph__cells_pass(sph_cells *c, int fill)
 {
     int status = SPH_OK, n = c->n, nthr = 1;
@@ -382,26 +399,31 @@ static inline int sph__cells_pass(sph_cells *c, int fill)
             int *row;
             if (k0 == k1) continue;
             by = bx + cand; bz = by + cand; row = bi + cand;
-            m = sph__cells_gather(c, cell, bx, by, bz, bi, &self);
+            m = sph__cells_gather(c, cell, fill ? NULL : bx, by, bz, bi, &self);
             for (k = k0; k < k1; k++) {
-                int i = c->order[k], j, cnt = 0;
+                int i = c->order[k], j, cnt = 0, words = (m + 63) / 64;
+                uint64_t *wd = c->bits + c->boff[cell] + (int64_t)(k - k0) * words;
                 if (i >= c->rows) { /* a candidate only: no row of its own */
                     if (!fill) c->nb_start[i + 1] = 0;
                     continue;
                 }
-                sph__cells_hits(m, c->sxyz[k], c->sxyz[n + k], c->sxyz[2 * (size_t)n + k],
-                                c->r2, bx, by, bz, hit);
-                hit[self + (k - k0)] = 0; /* i itself */
                 if (!fill) {
+                    sph__cells_hits(m, c->sxyz[k], c->sxyz[n + k], c->sxyz[2 * (size_t)n + k],
+                                    c->r2, bx, by, bz, hit);
+                    hit[self + (k - k0)] = 0; /* i itself */
                     for (j = 0; j < m; j++) cnt += hit[j];
                     c->nb_start[i + 1] = cnt;
+                    for (j = 0; j < m; j += 64) {
+                        uint64_t bits = 0;
+                        int g;
+                        for (g = 0; g < 8; g++) bits |= sph__cells_pack8(hit + j + 8 * g) << (8 * g);
+                        wd[j / 64] = bits;
+                    }
                     continue;
                 }
-                for (j = 0; j < m; j += 64) {
-                    uint64_t bits = 0;
-                    int g;
-                    for (g = 0; g < 8; g++) bits |= sph__cells_pack8(hit + j + 8 * g) << (8 * g);
-                    for (; bits; bits &= bits - 1) row[cnt++] = bi[j + sph__cells_ctz(bits)];
+                for (j = 0; j < words; j++) {
+                    uint64_t bits = wd[j];
+                    for (; bits; bits &= bits - 1) row[cnt++] = bi[64 * j + sph__cells_ctz(bits)];
                 }
                 /* Guard: a compiler rounding the two passes differently must
                  * not overrun a row. */
@@ -487,7 +509,25 @@ SPH_OMP(omp parallel for schedule(static) if(n >= SPH_OMP_MIN))
         c->sxyz[n + k] = p[1];
         c->sxyz[2 * (size_t)n + k] = c->dim == 3 ? p[2] : 0.0;
     }
-    /* 4. count, check the cap, prefix sum; 5. fill. */
+    /* 4. the hit words' place: per cell, its particles times the words of
+     * its candidates (grown with 1/8 headroom, as the lists); 5. count,
+     * check the cap, prefix sum; 6. fill. */
+    if (!c->boff &&
+        sph__cells_grow((void **)&c->boff, ((size_t)c->ncell + 1) * sizeof(int64_t)))
+        return sph_error_set(&c->err, SPH_ERR_NOMEM, -1, "cells build: out of memory");
+    total = 0;
+    for (k = 0; k < c->ncell; k++) {
+        int np = c->cell_start[k + 1] - c->cell_start[k], self;
+        c->boff[k] = total;
+        if (np) total += (int64_t)np * ((sph__cells_gather(c, k, NULL, NULL, NULL, NULL, &self) + 63) / 64);
+    }
+    c->boff[c->ncell] = total;
+    if (total > c->cap_bits || !c->bits) {
+        int64_t cap = total + total / 8 + 64;
+        if (sph__cells_grow((void **)&c->bits, (size_t)cap * sizeof(uint64_t)))
+            return sph_error_set(&c->err, SPH_ERR_NOMEM, -1, "cells build: out of memory");
+        c->cap_bits = cap;
+    }
     st = sph__cells_pass(c, 0);
     if (st != SPH_OK) {
         c->n = 0;
