@@ -359,8 +359,8 @@ static inline int sph__cells_ctz(uint64_t v) /* v != 0 */
  * rows into nb from those words, visiting only the hits (a neighbour
  * costs a few instructions, a miss almost nothing). The fill pass reads
  * the count pass's words instead of testing the distances again: the
- * same rows at one distance test per candidate instead of two (0.58 of
- * the build's time before, doc/ppe_perf.md section 8). */
+ * same rows at one distance test per candidate instead of two
+ * (doc/ppe_perf.md section 8). */
 static inline int sph__cells_pass(sph_cells *c, int fill)
 {
     int status = SPH_OK, n = c->n, nthr = 1;
@@ -519,7 +519,8 @@ SPH_OMP(omp parallel for schedule(static) if(n >= SPH_OMP_MIN))
     for (k = 0; k < c->ncell; k++) {
         int np = c->cell_start[k + 1] - c->cell_start[k], self;
         c->boff[k] = total;
-        if (np) total += (int64_t)np * ((sph__cells_gather(c, k, NULL, NULL, NULL, NULL, &self) + 63) / 64);
+        if (np) /* (a gather with no buffers counts the candidates) */
+            total += (int64_t)np * ((sph__cells_gather(c, k, NULL, NULL, NULL, NULL, &self) + 63) / 64);
     }
     c->boff[c->ncell] = total;
     if (total > c->cap_bits || !c->bits) {

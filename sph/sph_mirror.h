@@ -489,10 +489,11 @@ static inline void sph__mirror_span(const double *f, const double *cc, double hs
  * their intersection is kept, so the test only ever keeps too many. The
  * slacks (1e-6 in barycentric units, 1e-6 range, 1e-6 of the box) lie far
  * above the rounding of find's sums. Why: a cell holds every wall within
- * range of it, which the escape check and the ridges need, 4 - 5 times the
- * walls whose prism (the triangle swept range along its normal) meets it
- * in the pipe tracer's faceted pipe; find tested them all, twice a step
- * (doc/ppe_perf.md section 8). */
+ * range of it, which the escape check and the ridges need, about 3 times
+ * the walls whose prism (the triangle swept range along its normal) meets
+ * it in the pipe tracer's faceted pipe (166 against 54 for the mean
+ * particle); find tested them all, twice a step (doc/ppe_perf.md section
+ * 8). */
 static inline int sph__mirror_prism(const sph_mirror *sm, const sph_mirror_wall *w,
                                     const double *cc, double hs)
 {
