@@ -831,14 +831,17 @@ static inline int sph_run_field(sph_run *r, sph_vtk_field f)
 }
 
 /* The thrombus model's fields: its seven species (pt th fg fi rp ap bp,
- * sph_species.h's units) and the solid flags, eight fields. */
+ * sph_species.h's units), the solid flags, and the last step's shear strain
+ * rate ssr [1/s] and thrombin amplification amp [-], ten fields. */
 static inline int sph_run_thrombus_fields(sph_run *r, sph_thrombus *th)
 {
     static const char *const name[SPH_NSPECIES] = {"pt", "th", "fg", "fi", "rp", "ap", "bp"};
     int k, st = SPH_OK;
     for (k = 0; k < SPH_NSPECIES && st == SPH_OK; k++)
         st = sph_run_field(r, sph_vtk_column(name[k], th->c[0] + k, SPH_NSPECIES, 1));
-    return st == SPH_OK ? sph_run_field(r, sph_vtk_flags("solid", th->solid)) : st;
+    if (st == SPH_OK) st = sph_run_field(r, sph_vtk_flags("solid", th->solid));
+    if (st == SPH_OK) st = sph_run_field(r, sph_vtk_scalar("ssr", th->ssr));
+    return st == SPH_OK ? sph_run_field(r, sph_vtk_scalar("amp", th->amp)) : st;
 }
 
 static inline int sph__run_stop(sph_run *r)

@@ -172,7 +172,8 @@
  * viscosity (desc.solid_re, th.nu_solid, th.dt_solid) in place of the
  * clot CFL cap (desc.cfl_solid now off by default); 2026-12 stages
  * (desc.t_species, desc.t_clot); 2026-12 held particles (desc.held,
- * desc.held_th); 2026-12 held solids keep the blood's viscosity.
+ * desc.held_th); 2026-12 held solids keep the blood's viscosity;
+ * 2026-12 th.ssr (the shear rate of the amplification, in the frames).
  */
 #ifndef SPH_THROMBUS_H
 #define SPH_THROMBUS_H
@@ -267,6 +268,9 @@ typedef struct sph_thrombus {
     double (*cw)[SPH_NSPECIES];/* [n_max] work */
     double *m, *cbp;          /* [n_max] mass [kg], C_bp */
     double *amp;              /* [cap] amplification (fluid rows, then mirrors) */
+    double *ssr;              /* [n_max] [1/s] shear strain rate of the last
+                                 step's amplification (u^n at its start; 0
+                                 where none was evaluated); follows removals */
     double (*foot)[3];        /* [n_max] anchor foot points (NaN: none) */
     int *grp;                 /* [2 n_max] work: group roots, their flags */
     unsigned char *held;      /* [n_max] 1: held (desc.held; NULL: none) */
@@ -289,7 +293,7 @@ static inline void sph_thrombus_free(sph_thrombus *th)
 {
     sph_springs_free(&th->net);
     free(th->c); free(th->solid); free(th->cw); free(th->m); free(th->amp);
-    free(th->cbp); free(th->foot); free(th->grp); free(th->held); free(th->x_held);
+    free(th->ssr); free(th->cbp); free(th->foot); free(th->grp); free(th->held); free(th->x_held);
     memset(th, 0, sizeof *th);
 }
 
@@ -334,9 +338,11 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
     th->c = (double (*)[SPH_NSPECIES])calloc(cap, sizeof *th->c); th->solid = (unsigned char *)calloc(nf, 1);
     th->cw = (double (*)[SPH_NSPECIES])calloc(nf, sizeof *th->cw); th->m = (double *)calloc(nf, sizeof *th->m);
     th->amp = (double *)calloc(cap, sizeof *th->amp); th->cbp = (double *)calloc(nf, sizeof *th->cbp);
+    th->ssr = (double *)calloc(nf, sizeof *th->ssr);
     th->foot = (double (*)[3])malloc(nf * sizeof *th->foot);
     th->grp = (int *)malloc(2 * nf * sizeof *th->grp);
-    if (!th->c || !th->solid || !th->cw || !th->m || !th->amp || !th->cbp || !th->foot || !th->grp) {
+    if (!th->c || !th->solid || !th->cw || !th->m || !th->amp || !th->ssr || !th->cbp || !th->foot ||
+        !th->grp) {
         sph_thrombus_free(th);
         return sph_error_set(&th->err, SPH_ERR_NOMEM, -1, "thrombus: init: out of memory for "
                              "%zu rows", cap);
@@ -478,7 +484,8 @@ static inline int sph__thrombus_species(sph_thrombus *th)
         st = sph_isph_velocity_gradient(s);
         if (st != SPH_OK) return st;
         for (i = 0; i < n; i++) {
-            th->amp[i] = sph_species_amplification(&th->sp, sph_species_ssr((const double (*)[3])s->G[i]));
+            th->ssr[i] = sph_species_ssr((const double (*)[3])s->G[i]);
+            th->amp[i] = sph_species_amplification(&th->sp, th->ssr[i]);
             if (th->amp[i] > amax) amax = th->amp[i];
         }
         if (th->d.amp_dist > 0) { /* keep it only next to the injury */
@@ -580,8 +587,14 @@ static inline void sph__thrombus_hold(sph_thrombus *th, int sp_on)
 /* Remaps the network after the solver's removals / insertions. */
 static inline int sph__thrombus_remap(sph_thrombus *th)
 {
-    int st;
+    int i, st;
     if (!th->s->remapped) return SPH_OK;
+    /* th.ssr is not attached (a checkpoint keeps the arrays it had, so older
+     * ones still load): remapped through a work column, inserted rows 0 */
+    for (i = 0; i < th->s->n; i++) th->cw[i][0] = 0;
+    for (i = 0; i < th->s->n_old; i++)
+        if (th->s->new_of_old[i] >= 0) th->cw[th->s->new_of_old[i]][0] = th->ssr[i];
+    for (i = 0; i < th->s->n; i++) th->ssr[i] = th->cw[i][0];
     st = sph_springs_remap(&th->net, th->s->n_old, th->s->new_of_old);
     sph_isph_remap_reset(th->s);
     return st;
