@@ -141,6 +141,21 @@
  * second null space and CG diverges) or a solid particle pushed through
  * the wall (the injured pipe at E = 20, 200 and 2000 Pa holds to 0.4 s).
  *
+ * Deposition against shear (desc.tau_dep, beyond the thesis; off by
+ * default): with tau_dep > 0 a fluid particle above C_bp* turns solid only
+ * where mu SSR < tau_dep, mu = rho nu the blood's viscosity and SSR =
+ * sqrt(2 D:D) of u^n on the step's lists (sph_isph_velocity_gradient, into
+ * th.ssr), at the switch (ACTION 10); a particle above C_bp* where the
+ * stress is higher stays fluid, keeps its species and may turn solid later
+ * where the stress is lower. It is the deposition-versus-removal rule of
+ * thrombus-growth models: bound platelets stick only where the flow's
+ * stress on them is below what their bonds hold. Why here: on the step
+ * (examples/bfs.c, doc/bfs_clot.md "A shear limit on new solids") the
+ * thesis's rule lets the clot's front run along the wall to the outlet,
+ * and the shear on the blood at the front grows as it goes
+ * (bench/bfs_tip.c). tests/test_thrombus_dep.c checks the switched set
+ * against the analytic shear of a channel flow.
+ *
  * Earlier approaches (the species still run if desc.species, but nothing
  * switches by species): a particle that comes within act_dist of the
  * injured wall is activated for good; then SPH_THROMBUS_VISCOUS: its
@@ -173,7 +188,7 @@
  * clot CFL cap (desc.cfl_solid now off by default); 2026-12 stages
  * (desc.t_species, desc.t_clot); 2026-12 held particles (desc.held,
  * desc.held_th); 2026-12 held solids keep the blood's viscosity;
- * 2026-12 th.ssr (the shear rate of the amplification, in the frames).
+ * 2026-12 th.ssr, deposition against shear (desc.tau_dep).
  */
 #ifndef SPH_THROMBUS_H
 #define SPH_THROMBUS_H
@@ -256,6 +271,10 @@ typedef struct sph_thrombus_desc {
     double held_th;       /* [mol/m^3] > 0: the held particles' thrombin
                              from t_species on; 0: theirs transported as any
                              other particle's */
+    double tau_dep;       /* [Pa] springs model, > 0: a fluid particle turns
+                             solid only where the flow's shear stress on it,
+                             mu SSR, is below this (Deposition below; not in
+                             the thesis); 0: off, C_bp alone (the thesis) */
 } sph_thrombus_desc;
 
 typedef struct sph_thrombus {
@@ -320,6 +339,9 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
         (st = sph_species_params_check(&th->sp)) != SPH_OK)
         return sph_error_set(&th->err, SPH_ERR_ARG, -1, "thrombus: init: bad desc (model %d, "
                              "held_th %g) or species parameters", th->d.model, th->d.held_th);
+    if (!(th->d.tau_dep >= 0))
+        return sph_error_set(&th->err, SPH_ERR_ARG, -1, "thrombus: init: tau_dep %g Pa (>= 0; 0: off)",
+                             th->d.tau_dep);
     if (th->d.amp_front < 0 || th->d.amp_front > 2)
         return sph_error_set(&th->err, SPH_ERR_ARG, -1, "thrombus: init: amp_front %d (0, 1 or 2)",
                              th->d.amp_front);
@@ -633,6 +655,16 @@ static inline int sph_thrombus_step(sph_thrombus *th)
     if (th->d.model == SPH_THROMBUS_SPRINGS || th->d.model == SPH_THROMBUS_AGGREGATION) {
         int64_t r;
         for (i = 0; i < n; i++) th->cbp[i] = th->c[i][SPH_BP];
+        if (th->d.model == SPH_THROMBUS_SPRINGS && th->d.species >= 0 && sph__thrombus_clot_on(th) &&
+            th->d.tau_dep > 0) { /* Deposition against shear: no new solid where mu SSR >= tau_dep */
+            double mu = s->d.rho * th->nu0;
+            if ((st = sph_isph_velocity_gradient(s)) != SPH_OK)
+                return sph_error_set(&th->err, st, s->err.index, "thrombus: %s", s->err.msg);
+            for (i = 0; i < n; i++) {
+                th->ssr[i] = sph_species_ssr((const double (*)[3])s->G[i]);
+                if (!th->solid[i] && !(mu * th->ssr[i] < th->d.tau_dep)) th->cbp[i] = 0;
+            }
+        }
         if (th->d.model == SPH_THROMBUS_SPRINGS && th->d.species >= 0 && sph__thrombus_clot_on(th) &&
             sph_springs_switch(n, th->cbp, th->sp.c_bp_star, th->solid) < 0)
             return sph_error_set(&th->err, SPH_ERR_NAN, -1, "thrombus: NaN C_bp at step %ld "
