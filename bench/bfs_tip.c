@@ -1,11 +1,13 @@
 /* bfs_tip.c - examples/bfs.c as it is, and a row per particle that turns solid: the state the switch
  * saw (the end of the step before: x, |u|, the last step's SSR and amplification, th, rp, ap, bp, fi)
- * and the largest x of any solid after the step (the clot's tip where there is one clot), into
+ * and the largest x of any solid after the step (the clot's tip where there is one clot), and
+ * ssr_switch, th.ssr after the step: the SSR of u^n of the step that switched it (the amplification
+ * recomputes it from the same u^n and lists as the switch; tau_dep's SSR when that is on), into
  * tips.csv in the working directory (TIP_CSV= another path). Particles are followed by the solver's
  * ids (s.id), across the outlet's removals. bench/bfs_tip.py tabulates it (and reads the frames).
  * The driver is included, not copied (examples/bfs.c's main renamed), as bench/bfs_ppe.c.
- * TAU_DEP=x sets sph_thrombus_desc.tau_dep [Pa] (deposition against shear) for runs of a bfs.c without
- * its row.
+ * TAU_DEP=x and T_DEP=y set sph_thrombus_desc.tau_dep [Pa] and t_dep [s] (deposition against shear)
+ * for a bfs.c without those rows.
  * Build: make out/build/bench/bfs_tip (not in `make bench`: a run is minutes).
  * Run:   cd run && OMP_NUM_THREADS=1 bfs_tip dim=2 dx=5e-4 ... restart=checkpoint.bin out=. */
 #include "sph/sph_run.h"
@@ -39,7 +41,7 @@ static int bfs_tip_step(sph_thrombus *th)
         bfs_tip.ord = (int *)malloc((size_t)s->n_max * sizeof *bfs_tip.ord);
         bfs_tip.f = fopen(p ? p : "tips.csv", "a");
         if (!bfs_tip.f || !bfs_tip.id || !bfs_tip.solid || !bfs_tip.row || !bfs_tip.ord) return sph_thrombus_step(th);
-        fprintf(bfs_tip.f, "t,x,y,speed,ssr,amp,th,rp,ap,bp,fi,x_tip\n");
+        fprintf(bfs_tip.f, "t,x,y,speed,ssr,amp,th,rp,ap,bp,fi,x_tip,ssr_switch\n");
     }
     for (i = 0; i < n0 && bfs_tip.row; i++) {
         const double *c = th->c[i], *u = s->u[i];
@@ -64,21 +66,22 @@ static int bfs_tip_step(sph_thrombus *th)
             else hi = mid;
         }
         if (lo >= n0 || bfs_tip.id[j = bfs_tip.ord[lo]] != s->id[i] || bfs_tip.solid[j]) continue;
-        fprintf(bfs_tip.f, "%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", s->t,
-                bfs_tip.row[j][0], bfs_tip.row[j][1], bfs_tip.row[j][2], bfs_tip.row[j][3], bfs_tip.row[j][4],
-                bfs_tip.row[j][5], bfs_tip.row[j][6], bfs_tip.row[j][7], bfs_tip.row[j][8], bfs_tip.row[j][9],
-                xmax);
+        fprintf(bfs_tip.f, "%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", s->t,
+                bfs_tip.row[j][0], bfs_tip.row[j][1], bfs_tip.row[j][2], bfs_tip.row[j][3],
+                bfs_tip.row[j][4], bfs_tip.row[j][5], bfs_tip.row[j][6], bfs_tip.row[j][7],
+                bfs_tip.row[j][8], bfs_tip.row[j][9], xmax, th->ssr[i]);
     }
     fflush(bfs_tip.f);
     return st;
 }
 
-/* TAU_DEP=x [Pa]: sph_thrombus_desc.tau_dep of the run (bfs.c's tau_dep= row does the same) */
+/* TAU_DEP=x [Pa], T_DEP=y [s]: sph_thrombus_desc.tau_dep, t_dep of the run */
 static int bfs_tip_init(sph_thrombus *th, const sph_thrombus_desc *d, sph_isph *s)
 {
     sph_thrombus_desc e = *d;
     const char *v = getenv("TAU_DEP");
     if (v) e.tau_dep = atof(v);
+    if ((v = getenv("T_DEP")) != NULL) e.t_dep = atof(v);
     return sph_thrombus_init(th, &e, s);
 }
 

@@ -147,7 +147,13 @@
  * sqrt(2 D:D) of u^n on the step's lists (sph_isph_velocity_gradient, into
  * th.ssr), at the switch (ACTION 10); a particle above C_bp* where the
  * stress is higher stays fluid, keeps its species and may turn solid later
- * where the stress is lower. It is the deposition-versus-removal rule of
+ * where the stress is lower. The SSR of one step next to a clot is noisy
+ * (on the step a particle's changes by 38 % from one step to the next, the
+ * median over the front's new solids, bench/bfs_tip.c), so a particle above
+ * C_bp* waits for a dip: desc.t_dep > 0 compares instead the exponential
+ * mean along its path, m += (1 - exp(-dt / t_dep)) (SSR - m), updated at
+ * each switch from t_clot on (th.ssr_avg; a particle's first value is its
+ * SSR then). It is the deposition-versus-removal rule of
  * thrombus-growth models: bound platelets stick only where the flow's
  * stress on them is below what their bonds hold. Why here: on the step
  * (examples/bfs.c, doc/bfs_clot.md "A shear limit on new solids") the
@@ -275,6 +281,9 @@ typedef struct sph_thrombus_desc {
                              solid only where the flow's shear stress on it,
                              mu SSR, is below this (Deposition below; not in
                              the thesis); 0: off, C_bp alone (the thesis) */
+    double t_dep;         /* [s] > 0: tau_dep compares the stress averaged
+                             along the particle's path over this time (an
+                             exponential mean, th.ssr_avg); 0: this step's */
 } sph_thrombus_desc;
 
 typedef struct sph_thrombus {
@@ -290,6 +299,9 @@ typedef struct sph_thrombus {
     double *ssr;              /* [n_max] [1/s] shear strain rate of the last
                                  step's amplification (u^n at its start; 0
                                  where none was evaluated); follows removals */
+    double *ssr_avg;          /* [n_max] [1/s] its mean over desc.t_dep (< 0:
+                                 none yet); follows removals */
+    double t_avg;             /* [s] the time of its last update (s.t) */
     double (*foot)[3];        /* [n_max] anchor foot points (NaN: none) */
     int *grp;                 /* [2 n_max] work: group roots, their flags */
     unsigned char *held;      /* [n_max] 1: held (desc.held; NULL: none) */
@@ -312,7 +324,8 @@ static inline void sph_thrombus_free(sph_thrombus *th)
 {
     sph_springs_free(&th->net);
     free(th->c); free(th->solid); free(th->cw); free(th->m); free(th->amp);
-    free(th->ssr); free(th->cbp); free(th->foot); free(th->grp); free(th->held); free(th->x_held);
+    free(th->ssr); free(th->ssr_avg); free(th->cbp); free(th->foot); free(th->grp); free(th->held);
+    free(th->x_held);
     memset(th, 0, sizeof *th);
 }
 
@@ -339,9 +352,9 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
         (st = sph_species_params_check(&th->sp)) != SPH_OK)
         return sph_error_set(&th->err, SPH_ERR_ARG, -1, "thrombus: init: bad desc (model %d, "
                              "held_th %g) or species parameters", th->d.model, th->d.held_th);
-    if (!(th->d.tau_dep >= 0))
-        return sph_error_set(&th->err, SPH_ERR_ARG, -1, "thrombus: init: tau_dep %g Pa (>= 0; 0: off)",
-                             th->d.tau_dep);
+    if (!(th->d.tau_dep >= 0) || !(th->d.t_dep >= 0))
+        return sph_error_set(&th->err, SPH_ERR_ARG, -1, "thrombus: init: tau_dep %g Pa, t_dep %g s "
+                             "(>= 0; 0: off, this step's stress)", th->d.tau_dep, th->d.t_dep);
     if (th->d.amp_front < 0 || th->d.amp_front > 2)
         return sph_error_set(&th->err, SPH_ERR_ARG, -1, "thrombus: init: amp_front %d (0, 1 or 2)",
                              th->d.amp_front);
@@ -360,11 +373,11 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
     th->c = (double (*)[SPH_NSPECIES])calloc(cap, sizeof *th->c); th->solid = (unsigned char *)calloc(nf, 1);
     th->cw = (double (*)[SPH_NSPECIES])calloc(nf, sizeof *th->cw); th->m = (double *)calloc(nf, sizeof *th->m);
     th->amp = (double *)calloc(cap, sizeof *th->amp); th->cbp = (double *)calloc(nf, sizeof *th->cbp);
-    th->ssr = (double *)calloc(nf, sizeof *th->ssr);
+    th->ssr = (double *)calloc(nf, sizeof *th->ssr); th->ssr_avg = (double *)malloc(nf * sizeof *th->ssr_avg);
     th->foot = (double (*)[3])malloc(nf * sizeof *th->foot);
     th->grp = (int *)malloc(2 * nf * sizeof *th->grp);
-    if (!th->c || !th->solid || !th->cw || !th->m || !th->amp || !th->ssr || !th->cbp || !th->foot ||
-        !th->grp) {
+    if (!th->c || !th->solid || !th->cw || !th->m || !th->amp || !th->ssr || !th->ssr_avg || !th->cbp ||
+        !th->foot || !th->grp) {
         sph_thrombus_free(th);
         return sph_error_set(&th->err, SPH_ERR_NOMEM, -1, "thrombus: init: out of memory for "
                              "%zu rows", cap);
@@ -383,6 +396,7 @@ static inline int sph_thrombus_init(sph_thrombus *th, const sph_thrombus_desc *d
             th->n_held += th->held[i];
         }
     }
+    for (i = 0; i < (int)nf; i++) th->ssr_avg[i] = -1;
     for (i = 0; i < s->n; i++) sph_species_init(&th->sp, th->c[i]);
     sph_species_inflow(&th->sp, cin);
     if ((st = sph_isph_attach(s, th->c, sizeof *th->c, cin)) != SPH_OK ||
@@ -611,12 +625,16 @@ static inline int sph__thrombus_remap(sph_thrombus *th)
 {
     int i, st;
     if (!th->s->remapped) return SPH_OK;
-    /* th.ssr is not attached (a checkpoint keeps the arrays it had, so older
-     * ones still load): remapped through a work column, inserted rows 0 */
-    for (i = 0; i < th->s->n; i++) th->cw[i][0] = 0;
+    /* th.ssr and ssr_avg are not attached (a checkpoint keeps the arrays it
+     * had, so older ones still load): remapped through two work columns,
+     * inserted rows 0 and -1 (none yet) */
+    for (i = 0; i < th->s->n; i++) th->cw[i][0] = 0, th->cw[i][1] = -1;
     for (i = 0; i < th->s->n_old; i++)
-        if (th->s->new_of_old[i] >= 0) th->cw[th->s->new_of_old[i]][0] = th->ssr[i];
-    for (i = 0; i < th->s->n; i++) th->ssr[i] = th->cw[i][0];
+        if (th->s->new_of_old[i] >= 0) {
+            th->cw[th->s->new_of_old[i]][0] = th->ssr[i];
+            th->cw[th->s->new_of_old[i]][1] = th->ssr_avg[i];
+        }
+    for (i = 0; i < th->s->n; i++) th->ssr[i] = th->cw[i][0], th->ssr_avg[i] = th->cw[i][1];
     st = sph_springs_remap(&th->net, th->s->n_old, th->s->new_of_old);
     sph_isph_remap_reset(th->s);
     return st;
@@ -657,12 +675,17 @@ static inline int sph_thrombus_step(sph_thrombus *th)
         for (i = 0; i < n; i++) th->cbp[i] = th->c[i][SPH_BP];
         if (th->d.model == SPH_THROMBUS_SPRINGS && th->d.species >= 0 && sph__thrombus_clot_on(th) &&
             th->d.tau_dep > 0) { /* Deposition against shear: no new solid where mu SSR >= tau_dep */
-            double mu = s->d.rho * th->nu0;
+            double mu = s->d.rho * th->nu0, w = 1.0;
             if ((st = sph_isph_velocity_gradient(s)) != SPH_OK)
                 return sph_error_set(&th->err, st, s->err.index, "thrombus: %s", s->err.msg);
+            if (th->d.t_dep > 0) w = s->t > th->t_avg ? 1.0 - exp(-(s->t - th->t_avg) / th->d.t_dep) : 0.0;
+            th->t_avg = s->t;
             for (i = 0; i < n; i++) {
+                double *m = th->ssr_avg + i;
                 th->ssr[i] = sph_species_ssr((const double (*)[3])s->G[i]);
-                if (!th->solid[i] && !(mu * th->ssr[i] < th->d.tau_dep)) th->cbp[i] = 0;
+                *m = *m < 0 ? th->ssr[i] : *m + w * (th->ssr[i] - *m);
+                if (!th->solid[i] && !(mu * (th->d.t_dep > 0 ? *m : th->ssr[i]) < th->d.tau_dep))
+                    th->cbp[i] = 0;
             }
         }
         if (th->d.model == SPH_THROMBUS_SPRINGS && th->d.species >= 0 && sph__thrombus_clot_on(th) &&
