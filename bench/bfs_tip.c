@@ -40,7 +40,10 @@ static int bfs_tip_step(sph_thrombus *th)
         bfs_tip.row = (double (*)[10])malloc((size_t)s->n_max * sizeof *bfs_tip.row);
         bfs_tip.ord = (int *)malloc((size_t)s->n_max * sizeof *bfs_tip.ord);
         bfs_tip.f = fopen(p ? p : "tips.csv", "a");
-        if (!bfs_tip.f || !bfs_tip.id || !bfs_tip.solid || !bfs_tip.row || !bfs_tip.ord) return sph_thrombus_step(th);
+        if (!bfs_tip.f || !bfs_tip.id || !bfs_tip.solid || !bfs_tip.row || !bfs_tip.ord) { /* no rows */
+            free(bfs_tip.row), bfs_tip.row = NULL;
+            return sph_thrombus_step(th);
+        }
         fprintf(bfs_tip.f, "t,x,y,speed,ssr,amp,th,rp,ap,bp,fi,x_tip,ssr_switch\n");
     }
     for (i = 0; i < n0 && bfs_tip.row; i++) {

@@ -4,7 +4,7 @@ tips.csv (the state the switch saw in each particle that turned solid) and the r
 velocity, solid, ssr, amp; sph_run_thrombus_fields).
 Tip solids: the rows of tips.csv within TIP_MM (default 1) of the largest x of any solid after their step
 (x_tip; with one clot, the step clot's tip). Per bin of BIN s (default 0.25): their count and medians of
-y, SSR, the shear stress mu SSR, |u|, th / C_th*, rp and ap [/ml], bp / C_bp*, fi, and the fraction that
+y, SSR, the shear stress mu SSR, the speed, th / C_th*, rp and ap [/ml], bp / C_bp*, fi, and the fraction that
 was amplified (amp > 1) at the step before. From the frames of the bin: the step clot (the solids joined,
 through pairs nearer than 2h, the bonding distance, to a solid within 2h of the step face x = L1, y < S),
 its tip (its solid of largest x), and the fluid within 2h of the tip: median (range) SSR, the fraction
@@ -69,9 +69,9 @@ def main():
         rw = row(t); rw['tip'].append((d['x'][tip, 0] - L1) * 1e3)
         fl = np.flatnonzero((d['solid'] == 0) & (np.linalg.norm(d['x'] - d['x'][tip], axis=1) < h2))
         rw['fl'] += [[d['ssr'][j], d['amp'][j] > 1] for j in fl]
-    print('| t [s] | tip x - L1 [mm] (frames) | tip solids | y [mm] | SSR [1/s] | mu SSR [Pa] | |u| [mm/s] | '
-          'th / C_th* | rp [/ml] | ap [/ml] | bp / C_bp* | fi [nM] | amplified | fluid by the tip: SSR [1/s] | '
-          'amplified |')
+    print('| t [s] | tip x - L1 [mm] (frames) | tip solids | y [mm] | SSR [1/s] | mu SSR [Pa] | '
+          'speed [mm/s] | th / C_th* | rp [/ml] | ap [/ml] | bp / C_bp* | fi [nM] | amplified | '
+          'fluid by the tip: SSR [1/s] | amplified |')
     print('|' + '---|' * 15)
     for b in sorted(rows):
         rw = rows[b]; t0 = 0.75 + (b - 1) * binw
@@ -82,8 +82,8 @@ def main():
         if not rw['v']:
             print('| %.2f - %.2f | %s | 0 |%s %s | %s |' % (t0, t0 + binw, tp, ' - |' * 10, *flt)); continue
         v = np.array(rw['v'], dtype=float); m = np.median(v, axis=0)
-        print('| %.2f - %.2f | %s | %d | %.2f | %.1f (%.1f - %.1f) | %.3f | %.1f | %.1f | %.3g | %.3g | %.2f | '
-              '%.0f | %.0f %% | %s | %s |' % (t0, t0 + binw, tp, len(v), m[0] * 1e3, m[1], v[:, 1].min(),
+        print('| %.2f - %.2f | %s | %d | %.2f | %.1f (%.1f - %.1f) | %.3f | %.1f | %.1f | %.3g | %.3g | '
+              '%.2f | %.0f | %.0f %% | %s | %s |' % (t0, t0 + binw, tp, len(v), m[0] * 1e3, m[1], v[:, 1].min(),
               v[:, 1].max(), m[2], m[3] * 1e3, m[4], m[5], m[6], m[7], m[8], 100 * v[:, 9].mean(), *flt))
 
 main()
