@@ -58,6 +58,8 @@ int main(int argc, char **argv)
         SPH_CASE_INT("front", &td.amp_front, 0, 0, 2, "Phi also within 2h of 1: any solid, 2: the step clot"),
         SPH_CASE_INT("below", &below, 0, 0, 1, "1: Phi only nearer the outer wall than the step's edge"),
         SPH_CASE_REAL("k_in", &sp.k_in, 2 * kc, 0, 1e4, 0, "thrombin inactivation [1/s] (2 k_crit; 0: none)"),
+        SPH_CASE_REAL("tau_dep", &td.tau_dep, 0, 0, 100, 0, "no new solid where mu SSR above [Pa] (0: off)"),
+        SPH_CASE_REAL("t_dep", &td.t_dep, 0.05, 0, 100, 0, "tau_dep: SSR mean over [s] (0: this step)"),
     };
     if (sph_case_args(&cs, "bfs", argc, argv, P, sizeof P / sizeof P[0])) return cs.status;
     sph_case_auto(&cs, "alpha", 0.05), sph_case_auto(&cs, "h_dx", SPH_ISPH_H_DX(dim)); /* bfs3d.md, h_dx.md */
@@ -72,7 +74,7 @@ int main(int argc, char **argv)
                   : (0.5 * D1 * l1 + 0.5 * D2 * l2) / (dx * dx);
     if (sph_case_check_size(&cs, c3, r.max_n, "dx, dim", "max_n")) return cs.status;
     r.frames = (int)(r.t_end / frame_dt + 0.5); /* the frame clock's interval t_end / frames */
-    r.branch = "cbp|E|phi|ssr|ssr_min|amp_dist|front|below|k_in", r.branch_t = td.t_species; /* sweeps */
+    r.branch = "cbp|E|phi|ssr|ssr_min|amp_dist|front|below|k_in|tau_dep|t_dep", r.branch_t = td.t_species;
     if (sph_run_start(&r, &cs, "history.csv|probes.csv")) return cs.status;
     sph_case_phase(&cs, "geometry and fill");
     if (dim == 3) {
