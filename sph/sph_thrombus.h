@@ -184,7 +184,9 @@
  * solver's capacity (s.cap: their mirror rows hold the mirrors' copies), the
  * flags, masses, foot points and work arrays for its fluid rows (s.n_max),
  * and attaches the per-particle ones to the solver (they follow
- * open-boundary removals and insertions); free releases them.
+ * open-boundary removals and insertions); th.ssr and th.ssr_avg are
+ * remapped by the step instead (not attached, so not in checkpoints: a
+ * restart starts the path mean again); free releases them.
  * Errors: status codes of the parts, with th.err (sph_status.h; the
  * solver's s.err.msg and index are carried over when the solver failed).
  *
