@@ -1067,6 +1067,10 @@ static inline int sph_restart_put_thrombus(sph_ckpt_writer *w, const sph_thrombu
     sph_ckpt_put_i64(w, "th.n_bonds", th->n_bonds);
     sph_ckpt_put_i64(w, "th.n_anchors", th->n_anchors);
     sph_ckpt_put_i64(w, "th.broken", th->broken);
+    /* the path mean of deposition against shear (desc.t_dep): not an
+     * attached array (older checkpoints lack it: their runs restart it) */
+    sph_ckpt_put(w, "th.ssr_avg", SPH_CKPT_F64, 8, (size_t)th->s->n, th->ssr_avg);
+    sph_ckpt_put_f64(w, "th.t_avg", th->t_avg);
     sph_ckpt_put_i64(w, "springs.sorted", net->sorted);
     iv = (int32_t *)malloc(2 * m * sizeof *iv);
     dv = (double *)malloc(3 * m * sizeof *dv);
@@ -1171,6 +1175,12 @@ static inline int sph__restart_thrombus(sph_ckpt_reader *r, sph_thrombus *th, lo
             memcpy(th->lo, lo, sizeof lo); memcpy(th->hi, hi, sizeof hi);
             sph_error_clear(&th->err);
         }
+    }
+    if (st == SPH_OK && sph_ckpt_find(r, "th.ssr_avg")) { /* absent before 2026-12-18: a fresh mean */
+        const sph_ckpt_rec *rc = sph_ckpt_expect(r, "th.ssr_avg", SPH_CKPT_F64, 8, n);
+        if (!rc) st = r->err.status;
+        else if (apply && (st = sph_ckpt_read(r, rc, th->ssr_avg)) == SPH_OK)
+            st = sph_ckpt_get_f64(r, "th.t_avg", &th->t_avg);
     }
     free(iv); free(dv);
     return st;

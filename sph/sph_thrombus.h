@@ -185,8 +185,9 @@
  * flags, masses, foot points and work arrays for its fluid rows (s.n_max),
  * and attaches the per-particle ones to the solver (they follow
  * open-boundary removals and insertions); th.ssr and th.ssr_avg are
- * remapped by the step instead (not attached, so not in checkpoints: a
- * restart starts the path mean again); free releases them.
+ * remapped by the step instead (not attached, so older checkpoints still
+ * load; th.ssr_avg and th.t_avg are records of their own, sph_restart.h,
+ * so a restart continues the path mean); free releases them.
  * Errors: status codes of the parts, with th.err (sph_status.h; the
  * solver's s.err.msg and index are carried over when the solver failed).
  *

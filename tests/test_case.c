@@ -849,6 +849,22 @@ static void restart_runs(void)
         CHECK(rc != 0 && strstr(buf, "interval follows t_end") != NULL);
         if (rc == 0 || !strstr(buf, "interval follows t_end")) printf("  injury_pipe raised t_end: %s", buf);
     }
+    /* deposition against shear on the path mean (tau_dep, t_dep): a run in two parts, split at a history row
+     * after t_clot, is the one-go run (the mean is in the checkpoint; restarted from scratch, the split run's
+     * clot differed: 5 anchors and 38 bonds at 0.1 s against 6 and 36) */
+    {
+        static const char *const f[] = {"frame_0002.vtu", "probes.csv", "history.csv"};
+        const char *a = "bfs dim=2 dx=5e-4 t_end=0.1 t_species=0.02 t_clot=0.03 frame_dt=0.05 probe_dt=0.005 "
+                        "tau_dep=0.2 t_dep=0.05 checkpoint=0.05";
+        CHECK_EQ_INT(run_in("bdA", a), 0);
+        snprintf(cmd, sizeof cmd, "%s t_stop=0.05", a);
+        CHECK_EQ_INT(run_in("bdB", cmd), 0);
+        snprintf(cmd, sizeof cmd, "%s restart=" DIR "/bdB/checkpoint.bin", a);
+        CHECK_EQ_INT(run_in("bdB", cmd), 0);
+        CHECK(same_files("bdA", "bdB", f, 3));
+        slurp(DIR "/bdA.out", buf, sizeof buf);
+        CHECK(strstr(buf, ", 10 solid,") != NULL); /* a clot formed under the rule: the check compares one */
+    }
     /* refused with the reason (exit status 2), before anything is written */
     {
         static const struct { const char *cmd, *why; } R[] = {
