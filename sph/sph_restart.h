@@ -1178,7 +1178,7 @@ static inline int sph__restart_thrombus(sph_ckpt_reader *r, sph_thrombus *th, lo
     }
     if (st == SPH_OK && sph_ckpt_find(r, "th.ssr_avg")) { /* absent before 2026-12-18: a fresh mean */
         const sph_ckpt_rec *rc = sph_ckpt_expect(r, "th.ssr_avg", SPH_CKPT_F64, 8, n);
-        if (!rc) st = r->err.status;
+        if (!rc || !sph_ckpt_expect(r, "th.t_avg", SPH_CKPT_F64, 8, 1)) st = r->err.status; /* both checked */
         else if (apply && (st = sph_ckpt_read(r, rc, th->ssr_avg)) == SPH_OK)
             st = sph_ckpt_get_f64(r, "th.t_avg", &th->t_avg);
     }
